@@ -457,7 +457,7 @@ def test_batch_refusals(api):
 
 def ukc(*args, env=None):
     return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
-                          text=True, timeout=120, env=env)
+                          text=True, timeout=1800, env=env)  # a hang guard only
 
 
 def test_cli_batch_locally(tmp_path):

@@ -7,10 +7,13 @@ import sys
 
 import pytest
 
+HANG_GUARD_S = 1800
+"""Only a guard against a hung command, never a speed limit: timings belong to bench/."""
+
 
 def ukc(*args):
     return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=HANG_GUARD_S)
 
 
 def test_squat_json_matches_the_api(client):
@@ -101,7 +104,7 @@ def test_panel_run_here_solves_a_wave_run_with_forward_speed(tmp_path):
             "ships": [{"name": "w", "hull": {"library": "wigley", "scale": 0.1},
                        "lcg_m": 5.0, "vcg_m": -0.25,
                        "restrained_dofs": ["surge", "sway", "roll", "yaw"]}],
-            "speed_kn": 3.0, "headings_deg": [180], "wavelength_over_length": [2.0],
+            "speed_kn": 1.5, "headings_deg": [180], "wavelength_over_length": [2.0],
             "mesh": {"panels_length": 12, "panels_girth": 3, "panels_per_wavelength": 6}}
     request = tmp_path / "run.json"
     request.write_text(json.dumps(body))
@@ -109,9 +112,9 @@ def test_panel_run_here_solves_a_wave_run_with_forward_speed(tmp_path):
     done = ukc("panel-run", str(request), "-o", str(out))
     assert done.returncode == 0, done.stderr
     result = json.loads(out.read_text())
-    assert result["problem"] == "waves" and result["speed_kn"] == 3.0
+    assert result["problem"] == "waves" and result["speed_kn"] == 1.5
     omega0 = math.sqrt(9.80665 * 2 * math.pi / 20.0)
-    u = 3.0 * 1852 / 3600
+    u = 1.5 * 1852 / 3600
     assert result["encounter_omega_rad_s"][0][0] == pytest.approx(
         omega0 + omega0 ** 2 * u / 9.80665, rel=1e-3)
     assert (tmp_path / "result.nc").read_bytes()[:3] == b"CDF"

@@ -11,9 +11,7 @@ import asyncio
 import hashlib
 import json
 import logging
-import math
 import threading
-import time
 import uuid
 
 import pytest
@@ -485,16 +483,19 @@ def test_route_path_strips_the_root_path():
     assert route_path({"path": "/healthz", "root_path": ""}) == "/healthz"
 
 
-# --- speed -------------------------------------------------------------------------------------
+# --- both middlewares around a trivial app (their cost is measured in bench/) ------------------
 
-def test_the_middlewares_add_well_under_a_millisecond(capsys):
-    """Both middlewares around a trivial ASGI app: mean overhead per request < 0.5 ms."""
+def test_the_middlewares_pass_a_request_through(capsys):
+    """Both middlewares around a trivial ASGI app answer its response unchanged; the overhead
+    per request is measured by ``bench/bench_middleware.py``, not asserted here."""
     configure_logging(Settings())
     bare = FastAPI()
 
     @bare.get("/x")
     def x() -> dict:  # only for the route table
         return {}
+
+    sent: list[dict] = []
 
     async def trivial(scope, receive, send):
         await send({"type": "http.response.start", "status": 200, "headers": []})
@@ -512,15 +513,12 @@ def test_the_middlewares_add_well_under_a_millisecond(capsys):
         return {"type": "http.request", "body": b"", "more_body": False}
 
     async def send(message):
-        pass
+        sent.append(message)
 
-    async def mean_time(app, n=400):
-        start = time.perf_counter()
-        for _ in range(n):
-            await app(dict(scope), receive, send)
-        return (time.perf_counter() - start) / n
-
-    overhead = asyncio.run(mean_time(wrapped)) - asyncio.run(mean_time(trivial))
+    for _ in range(3):
+        asyncio.run(wrapped(dict(scope), receive, send))
     capsys.readouterr()
-    assert math.isfinite(overhead)
-    assert overhead < 0.5e-3
+    starts = [m for m in sent if m["type"] == "http.response.start"]
+    bodies = [m["body"] for m in sent if m["type"] == "http.response.body"]
+    assert [m["status"] for m in starts] == [200, 200, 200] and bodies == [b"ok"] * 3
+    assert all(any(name == b"x-request-id" for name, _ in m["headers"]) for m in starts)

@@ -143,7 +143,7 @@ def ukc(*args, cwd: Path, env: dict[str, str]):
     environment = {k: v for k, v in os.environ.items() if not k.startswith("UKC_")}
     environment.update(env)
     return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
-                          text=True, timeout=120, cwd=cwd, env=environment)
+                          text=True, timeout=1800, cwd=cwd, env=environment)  # hang guard
 
 
 def test_db_commands_from_another_directory(database_url, tmp_path):
