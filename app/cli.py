@@ -681,6 +681,154 @@ def panel_run(
                    f"{ship['min_ukc_difference_m']:+.3f} m", err=True)
 
 
+EXIT_NO_GO = 3
+"""Exit code of ``ukc check`` / ``ukc transit`` when the verdict is no-go (0: go)."""
+
+
+def _allowances(items: list[str]) -> dict:
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            fail(f"--allowance: {item!r} must be NAME=METRES, e.g. survey=0.2")
+        if not sep:
+            fail(f"--allowance: {item!r} must be NAME=METRES, e.g. survey=0.2")
+    return out
+
+
+def read_json_body(path: Path) -> dict:
+    try:
+        body = json.loads(path.read_text())
+    except OSError as exc:
+        fail(f"{path}: {exc.strerror or exc}")
+    except json.JSONDecodeError as exc:
+        fail(f"{path}: not JSON ({exc.msg}, line {exc.lineno})")
+    if not isinstance(body, dict):
+        fail(f"{path}: must hold one JSON object")
+    return body
+
+
+def print_check(answer: dict) -> None:
+    """The allowance table and the verdict of a UKC check answer."""
+    typer.echo(f"{answer.get('ship_name') or answer['hull_name']}: {answer['speed_kn']:g} kn, "
+               f"drafts {answer['draft_fwd_m']:.2f} fwd / {answer['draft_aft_m']:.2f} aft m, "
+               f"depth {answer['depth_m']:.2f} m (h/T {answer['gross_ukc_ratio']:.3f}, "
+               f"Fh {answer['depth_froude']:.3f})")
+    names = [p["name"] for p in answer["points"]]
+    terms = list(answer["points"][0]["allowances"])
+    typer.echo(f"{'term (m)':<18}" + "".join(f"{n:>16}" for n in names))
+    for term in terms:
+        typer.echo(f"{term:<18}" + "".join(f"{p['allowances'][term]:>16.3f}"
+                                           for p in answer["points"]))
+    typer.echo(f"{'net UKC':<18}" + "".join(f"{p['net_ukc_m']:>16.3f}" for p in answer["points"]))
+    typer.echo(f"\nrequired {answer['required_net_ukc_m']:.3f} m ({answer['policy']}); "
+               f"limiting: {answer['limiting']['term']} at the {answer['limiting']['point']}")
+    if "max_speed_kn" in answer:
+        typer.echo(f"highest passing speed {answer['max_speed_kn']:.1f} kn")
+    if "max_draft_m" in answer:
+        typer.echo(f"deepest passing mean draft {answer['max_draft_m']:.2f} m")
+    for default in answer["defaults_used"]:
+        typer.echo(f"default: {default}", err=True)
+    for warning in answer["warnings"]:
+        typer.echo(f"warning: {warning}", err=True)
+    typer.echo(f"{'GO' if answer['verdict'] == 'go' else 'NO GO'}: margin "
+               f"{answer['margin_m']:+.3f} m")
+
+
+@cli.command(help=(
+    "The UKC check at one place: every allowance at the bow, stern, bilges and the least point "
+    "against the policy; GO / NO GO with the margin, the highest passing speed and the deepest "
+    "passing draft.  Give the body of POST /v1/ukc-checks as a JSON file, or the flags.  Exit "
+    "code 0 go, 3 no-go, 2 bad input."))
+def check(
+    request: Annotated[Path | None, typer.Argument(help="JSON body of POST /v1/ukc-checks.")]
+    = None,
+    hull: Annotated[str | None, typer.Option(help="Bundled hull name (see `ukc hulls`).")] = None,
+    scale: Annotated[float, typer.Option(help="Scale of the bundled hull.")] = 1.0,
+    sections: Annotated[Path | None, typer.Option(help="Section table CSV.")] = None,
+    offsets: Annotated[Path | None, typer.Option(help="Offsets CSV.")] = None,
+    draft_m: Annotated[float | None, typer.Option(help="Hull table's draft, m.")] = None,
+    name: Annotated[str | None, typer.Option(help="Ship name.")] = None,
+    speed_kn: Annotated[float | None, typer.Option(help="Speed through the water, kn.")] = None,
+    draft_fwd_m: Annotated[float | None, typer.Option(help="Draft at the FP as read, m.")]
+    = None,
+    draft_aft_m: Annotated[float | None, typer.Option(help="Draft at the AP as read, m.")]
+    = None,
+    heading_deg: Annotated[float, typer.Option(help="Course, degrees true.")] = 0.0,
+    gm_m: Annotated[float | None, typer.Option(help="Metacentric height, m.")] = None,
+    charted_depth_m: Annotated[float | None, typer.Option(help="Charted depth, m.")] = None,
+    water_level_m: Annotated[float | None, typer.Option(help="Water level above chart datum, "
+                                                        "m.")] = None,
+    depth_m: Annotated[float | None, typer.Option(help="Water depth now, m (instead of the "
+                                                  "charted depth and level).")] = None,
+    density_kg_m3: Annotated[float, typer.Option(help="Water density here, kg/m3.")] = 1025.0,
+    channel: Annotated[str, typer.Option(help="open, canal or dredged.")] = "open",
+    width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
+    outer_depth_m: Annotated[float | None, typer.Option(help="Depth beside the trench, m.")]
+    = None,
+    wave_height_m: Annotated[float | None, typer.Option(help="Significant wave height, m.")]
+    = None,
+    wave_period_s: Annotated[float | None, typer.Option(help="Peak wave period, s.")] = None,
+    wave_direction_deg: Annotated[float, typer.Option(help="Waves from, degrees true.")] = 0.0,
+    turn_radius_m: Annotated[float | None, typer.Option(help="Radius of a turn, m.")] = None,
+    heel_deg: Annotated[float | None, typer.Option(help="A given heel, deg.")] = None,
+    allowance: Annotated[list[str] | None, typer.Option(help="A fixed allowance NAME=METRES "
+                                                        "(repeat).")] = None,
+    net_ukc_m: Annotated[float | None, typer.Option(help="Policy: net UKC, m.")] = None,
+    net_ukc_percent: Annotated[float | None, typer.Option(help="Policy: net UKC, % of the "
+                                                          "static draft.")] = None,
+    gross_ratio: Annotated[float | None, typer.Option(help="Policy: least h/T.")] = None,
+    preset: Annotated[str | None, typer.Option(help="Policy preset.")] = None,
+    squat_method: Annotated[str, typer.Option("--squat", help="slender_body, envelope or an "
+                                              "empirical formula.")] = "slender_body",
+    motions: Annotated[str, typer.Option(help="fast or dvk.")] = "fast",
+    as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
+):
+    from app.schemas.ukc import UkcCheckRequest
+    from app.services.ukc import compute_check
+
+    if request is not None:
+        body = read_json_body(request)
+    else:
+        if speed_kn is None:
+            fail("--speed-kn: is required (or give a request JSON file)")
+        ship = {"hull": hull_spec(hull, scale, sections, offsets, draft_m, 0.0, None),
+                "speed_kn": speed_kn, "heading_deg": heading_deg}
+        for key, value in (("name", name), ("draft_fwd_m", draft_fwd_m),
+                           ("draft_aft_m", draft_aft_m), ("gm_m", gm_m)):
+            if value is not None:
+                ship[key] = value
+        channel_spec = water_spec(1.0, density_kg_m3, channel, width_m, outer_depth_m)["channel"]
+        water = {"density_kg_m3": density_kg_m3, "channel": channel_spec}
+        for key, value in (("charted_depth_m", charted_depth_m), ("water_level_m", water_level_m),
+                           ("depth_m", depth_m)):
+            if value is not None:
+                water[key] = value
+        policy = {"preset": preset} if preset else {
+            k: v for k, v in (("net_ukc_m", net_ukc_m), ("net_ukc_percent_of_draft",
+                                                         net_ukc_percent),
+                              ("gross_ukc_ratio", gross_ratio)) if v is not None}
+        body = {"ship": ship, "water": water, "policy": policy,
+                "allowances_m": _allowances(allowance or []),
+                "methods": {"squat": squat_method, "motions": motions}}
+        if wave_height_m is not None or wave_period_s is not None:
+            body["waves"] = {"significant_height_m": wave_height_m,
+                             "peak_period_s": wave_period_s, "direction_deg": wave_direction_deg}
+        heel = {k: v for k, v in (("turn_radius_m", turn_radius_m), ("angle_deg", heel_deg))
+                if v is not None}
+        if heel:
+            body["heel"] = heel
+    answer = run_validated(UkcCheckRequest, body, compute_check)
+    if as_json:
+        typer.echo(json.dumps(answer, indent=2))
+    else:
+        print_check(answer)
+    if answer["verdict"] != "go":
+        raise typer.Exit(EXIT_NO_GO)
+
+
 def main() -> None:
     """Console-script entry point."""
     try:

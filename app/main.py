@@ -23,6 +23,7 @@ from app.api.routes import (
     panel_runs,
     ships,
     squat,
+    ukc,
 )
 from app.core.config import Settings, get_settings
 from app.core.logging import get_logger
@@ -76,8 +77,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.keys_exist = KeyPresence(app.state.engine)
     app.state.queue = get_queue(settings)
     install_error_handlers(app)
-    for module in (health, hulls, squat, ships, encounters, batches, panel_runs, panel_cases,
-                   jobs, keys, dashboard):
+    for module in (health, ukc, hulls, squat, ships, encounters, batches, panel_runs,
+                   panel_cases, jobs, keys, dashboard):
         app.include_router(module.router)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     install_operations(app, settings)  # after the size guard: 413s get IDs, logs and metrics

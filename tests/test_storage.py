@@ -39,7 +39,7 @@ from app.db.migrate import (
 )
 from app.models import ApiKey, Base, Encounter, Job, Ship
 
-TABLES = {"api_keys", "encounters", "jobs", "ships"}
+TABLES = {"api_keys", "encounters", "jobs", "ships", "ukc_checks"}
 BASE_TIME = datetime(2024, 3, 1, tzinfo=UTC)
 
 
@@ -88,9 +88,11 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert current_revision(database_url) is None
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == head_revision() == "0003"
+    assert current_revision(database_url) == head_revision() == "0004"
     assert {"result", "request_hash"} <= {c["name"] for c in _columns(database_url, "jobs")}
 
+    downgrade_database(database_url, "0003")
+    assert "ukc_checks" not in table_names(database_url)
     downgrade_database(database_url, "0002")
     assert "request_hash" not in {c["name"] for c in _columns(database_url, "jobs")}
     downgrade_database(database_url, "0001")
@@ -101,7 +103,7 @@ def test_upgrade_downgrade_upgrade(database_url):
 
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == "0003"
+    assert current_revision(database_url) == "0004"
 
 
 def _columns(database_url: str, table: str) -> list[dict]:
@@ -119,7 +121,8 @@ def test_migrated_schema_is_the_models_schema(engine):
         assert compare_metadata(context, Base.metadata) == []
     inspector = inspect(engine)
     unique = {i["name"] for t in TABLES for i in inspector.get_indexes(t) if i["unique"]}
-    assert unique == {"ix_encounters_request_hash", "ix_api_keys_key_hash"}
+    assert unique == {"ix_encounters_request_hash", "ix_api_keys_key_hash",
+                      "ix_ukc_checks_request_hash"}
     indexed = {i["column_names"][0] for i in inspector.get_indexes("encounters")}
     assert {"request_hash", "ship_name", "other_name", "created_at", "job_id"} <= indexed
     checks = {c["name"] for c in inspector.get_check_constraints("jobs")}

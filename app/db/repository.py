@@ -18,7 +18,7 @@ from sqlalchemy import ColumnElement, Select, func, or_, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, defer
 
-from app.models import API_KEY_SCOPES, JOB_STATUSES, ApiKey, Encounter, Job, Ship
+from app.models import API_KEY_SCOPES, JOB_STATUSES, ApiKey, Encounter, Job, Ship, UkcCheck
 from app.models.base import KIND_LENGTH, NAME_LENGTH, require_aware, utc_now
 
 API_KEY_TOKEN_BYTES = 32
@@ -58,6 +58,21 @@ def _page(session: Session, statement: Select[tuple[Row]], conditions: list[Colu
 
 
 # --- ships -------------------------------------------------------------------------------------
+
+def _insert_once(session: Session, row, find_existing) -> tuple[Any, bool]:
+    """Insert ``row`` inside a savepoint; when a unique index refuses it (another session
+    stored the same request first) roll the savepoint back and return ``find_existing()``.
+    ``(row, created)``."""
+    try:
+        with session.begin_nested():
+            session.add(row)
+    except IntegrityError:
+        existing = find_existing()
+        if existing is None:  # not the unique index: a foreign key, a NOT NULL, ...
+            raise
+        return existing, False
+    return row, True
+
 
 def create_ship(session: Session, name: str, spec: dict[str, Any],
                 api_key_id: str | None = None) -> Ship:
@@ -117,15 +132,7 @@ def store_encounter(session: Session, request_hash: str, request: dict[str, Any]
         ship_name=_check_optional_text("ship_name", ship_name, NAME_LENGTH),
         other_name=_check_optional_text("other_name", other_name, NAME_LENGTH),
         kind=_check_text("kind", kind, KIND_LENGTH), api_key_id=api_key_id, job_id=job_id)
-    try:
-        with session.begin_nested():
-            session.add(encounter)
-    except IntegrityError:
-        existing = find_encounter(session, request_hash)
-        if existing is None:  # not the unique index: a foreign key, a NOT NULL, ...
-            raise
-        return existing, False
-    return encounter, True
+    return _insert_once(session, encounter, lambda: find_encounter(session, request_hash))
 
 
 def get_encounter(session: Session, id: str) -> Encounter | None:
@@ -158,6 +165,52 @@ def list_encounters(session: Session, limit: int, offset: int, ship: str | None 
     statement = select(Encounter).options(defer(Encounter.result, raiseload=True))
     return _page(session, statement, conditions,
                  (Encounter.created_at.desc(), Encounter.id.desc()), limit, offset)
+
+
+# --- UKC checks and transits -------------------------------------------------------------------
+
+def find_ukc_check(session: Session, request_hash: str) -> UkcCheck | None:
+    """The check or transit computed for the request of SHA-256 ``request_hash``, or ``None``."""
+    return session.scalar(select(UkcCheck).where(UkcCheck.request_hash == request_hash))
+
+
+def store_ukc_check(session: Session, request_hash: str, kind: str, request: dict[str, Any],
+                    result: dict[str, Any], verdict: str, ship_name: str | None,
+                    api_key_id: str | None = None,
+                    job_id: str | None = None) -> tuple[UkcCheck, bool]:
+    """Store a computed check or transit unless one with the same ``request_hash`` exists
+    (race-safe as :func:`store_encounter`); ``(row, created)``."""
+    if not isinstance(request_hash, str) or len(request_hash) != REQUEST_HASH_LENGTH:
+        raise ValueError("request_hash must be the 64-character hex SHA-256 of the request")
+    row = UkcCheck(request_hash=request_hash, kind=_check_text("kind", kind, KIND_LENGTH),
+                   request=request, result=result,
+                   verdict=_check_text("verdict", verdict, KIND_LENGTH),
+                   ship_name=_check_optional_text("ship_name", ship_name, NAME_LENGTH),
+                   api_key_id=api_key_id, job_id=job_id)
+    return _insert_once(session, row, lambda: find_ukc_check(session, request_hash))
+
+
+def get_ukc_check(session: Session, id: str, kind: str | None = None) -> UkcCheck | None:
+    """The stored check or transit ``id`` (of ``kind`` when given), or ``None``."""
+    row = session.get(UkcCheck, id)
+    if row is None or (kind is not None and row.kind != kind):
+        return None
+    return row
+
+
+def list_ukc_checks(session: Session, kind: str, limit: int, offset: int,
+                    ship: str | None = None, verdict: str | None = None
+                    ) -> tuple[list[UkcCheck], int]:
+    """Stored checks (``kind`` ``point``) or transits, newest first, without their result."""
+    conditions: list[ColumnElement[bool]] = [UkcCheck.kind == kind]
+    if ship is not None:
+        conditions.append(UkcCheck.ship_name == ship)
+    if verdict is not None:
+        conditions.append(UkcCheck.verdict == verdict)
+    statement = select(UkcCheck).options(defer(UkcCheck.result, raiseload=True),
+                                         defer(UkcCheck.request, raiseload=True))
+    return _page(session, statement, conditions,
+                 (UkcCheck.created_at.desc(), UkcCheck.id.desc()), limit, offset)
 
 
 # --- API keys ----------------------------------------------------------------------------------

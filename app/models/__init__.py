@@ -5,6 +5,7 @@ from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
 from app.models.ship import Ship
+from app.models.ukc_check import UkcCheck
 
 __all__ = [
     "API_KEY_SCOPES",
@@ -14,6 +15,7 @@ __all__ = [
     "JOB_STATUSES",
     "Job",
     "Ship",
+    "UkcCheck",
     "UTCDateTime",
     "new_id",
     "utc_now",

@@ -6,7 +6,7 @@ from app.schemas.squat import EmpiricalOut, SquatRequest, SquatResponse
 from app.schemas.water import WaterSpec
 from app.services.hulls import build_hull
 from solver.constants import knots_to_m_s
-from solver.empirical import EmpiricalCase, evaluate_all
+from solver.empirical import empirical_case, evaluate_all
 from solver.errors import SolverError
 from solver.squat import Canal, DredgedChannel, OpenWater, Water, steady_squat
 
@@ -33,18 +33,8 @@ def build_water(spec: WaterSpec) -> Water:
 def empirical_estimates(hull, speed_m_s: float, water: Water) -> tuple[list[EmpiricalOut],
                                                                       list[str]]:
     """The PIANC-set empirical formulas for this ship, speed and channel."""
-    hydro = hull.hydrostatics
-    channel = water.channel
     try:
-        case = EmpiricalCase(
-            lpp_m=hydro.lpp_m, beam_m=hydro.beam_m, draft_m=hydro.draft_m,
-            block_coefficient=min(hydro.block_coefficient, 1.0), speed_m_s=speed_m_s,
-            depth_m=water.depth_m, channel=channel.kind,
-            width_m=getattr(channel, "width_m", None),
-            outer_depth_m=getattr(channel, "outer_depth_m", None),
-            waterplane_coefficient=min(hydro.waterplane_coefficient, 1.0),
-            midship_coefficient=min(hydro.midship_coefficient, 1.0),
-            displacement_m3=hydro.displacement_m3, gravity_m_s2=water.gravity_m_s2)
+        case = empirical_case(hull, speed_m_s, water)
     except SolverError as exc:
         return [], [f"empirical formulas not evaluated: {exc}"]
     results = [EmpiricalOut(name=r.name, reference=r.reference, applicable=r.applicable,

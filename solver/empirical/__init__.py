@@ -12,7 +12,7 @@ stated validity range and, if not, which conditions it violates.
 ['icorels', 'huuska_guliev', 'barrass']
 """
 
-from solver.empirical.case import EmpiricalCase, EmpiricalResult
+from solver.empirical.case import EmpiricalCase, EmpiricalResult, empirical_case
 from solver.empirical.formulas import FORMULAS, evaluate_all
 
-__all__ = ["FORMULAS", "EmpiricalCase", "EmpiricalResult", "evaluate_all"]
+__all__ = ["FORMULAS", "EmpiricalCase", "EmpiricalResult", "empirical_case", "evaluate_all"]

@@ -173,3 +173,19 @@ class EmpiricalResult:
     midship_sinkage_m: float | None
     in_validity_range: bool
     notes: tuple[str, ...]
+
+
+def empirical_case(hull, speed_m_s: float, water) -> EmpiricalCase:
+    """The :class:`EmpiricalCase` of a :class:`solver.hull.SectionHull` at ``speed_m_s`` in
+    ``water`` (:class:`solver.squat.Water`): particulars from the hull's hydrostatics (form
+    coefficients capped at 1), the channel's width and outer depth where it has them."""
+    hydro = hull.hydrostatics
+    channel = water.channel
+    return EmpiricalCase(
+        lpp_m=hydro.lpp_m, beam_m=hydro.beam_m, draft_m=hydro.draft_m,
+        block_coefficient=min(hydro.block_coefficient, 1.0), speed_m_s=speed_m_s,
+        depth_m=water.depth_m, channel=channel.kind, width_m=getattr(channel, "width_m", None),
+        outer_depth_m=getattr(channel, "outer_depth_m", None),
+        waterplane_coefficient=min(hydro.waterplane_coefficient, 1.0),
+        midship_coefficient=min(hydro.midship_coefficient, 1.0),
+        displacement_m3=hydro.displacement_m3, gravity_m_s2=water.gravity_m_s2)

@@ -261,7 +261,7 @@ def squat_result(hull, water, speed, froude, regime, sink, trim, force, moment, 
     clearance = water.depth_m - hull.keel_depth_at(keel_x) - sinkage_at(keel_x, sink, trim, lcf)
     i_min = int(np.argmin(clearance))
     coefficient = None
-    if regime == "subcritical" and speed > 0.0:
+    if regime == "subcritical" and froude ** 2 > 0.0:
         volume, length = hull.hydrostatics.displacement_m3, hull.submerged_length_m
         coefficient = sink * length ** 2 / (volume * froude ** 2 / math.sqrt(1.0 - froude ** 2))
     return SquatResult(

@@ -1,0 +1,233 @@
+"""The UKC check of a request: build the solver's case, check, search the safe speed and draft,
+and shape the answer of the contract; stored and served from the cache."""
+
+from __future__ import annotations
+
+import time
+
+from app.db import repository
+from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
+from app.schemas.water import WaterSpec
+from app.services.canonical import canonical_hull, request_hash, rounded
+from app.services.hulls import build_hull
+from app.services.ships import NotFound, resolve_stored_ships
+from app.services.squat import build_water
+from solver.constants import knots_to_m_s
+from solver.errors import SolverError
+from solver.hull import OffsetsTable
+from solver.ukc import (
+    POLICY_PRESETS,
+    HeelInput,
+    Methods,
+    PassingInput,
+    Policy,
+    Site,
+    UkcCase,
+    UkcShip,
+    check_ukc,
+    max_draft,
+    max_speed,
+    speed_table,
+)
+from solver.ukc.policy import DEFAULT_EXPOSURE_S
+
+MODEL_VERSION = "ukc-check/1"
+
+
+def build_policy(spec) -> Policy:
+    """The solver's :class:`Policy` of a request's ``policy``."""
+    if spec.preset is not None:
+        base = POLICY_PRESETS[spec.preset]
+    else:
+        base = Policy(net_ukc_m=spec.net_ukc_m,
+                      net_ukc_percent_of_draft=spec.net_ukc_percent_of_draft, rule=spec.rule,
+                      gross_ukc_ratio=spec.gross_ukc_ratio)
+    return Policy(net_ukc_m=base.net_ukc_m, net_ukc_percent_of_draft=base.net_ukc_percent_of_draft,
+                  rule=base.rule, gross_ukc_ratio=base.gross_ukc_ratio,
+                  wave_exceedance_probability=spec.wave_exceedance_probability,
+                  exposure_s=spec.exposure_s or DEFAULT_EXPOSURE_S, name=base.name,
+                  source=base.source)
+
+
+def hull_refloater(hull_spec):
+    """``hull_at(aft, fwd)`` for an offsets table (exact re-flotation), else ``None``."""
+    if hull_spec.kind != "offsets":
+        return None
+    o = hull_spec.offsets
+    table = OffsetsTable(x_m=o.x_m, z_m=o.z_m, half_breadth_m=o.half_breadth_m, lpp_m=o.lpp_m)
+
+    def hull_at(aft: float, fwd: float):
+        try:
+            return table.at_draft(0.5 * (aft + fwd), fwd - aft)
+        except SolverError as exc:
+            raise type(exc)("ship.draft_fwd_m", exc.reason) from exc
+    return hull_at
+
+
+def sea_state(waves, depth_m: float):
+    """The solver's sea state of a request's ``waves``."""
+    from solver.seakeeping import SeaState, WaveComponent
+
+    components = tuple(
+        WaveComponent(significant_height_m=c.significant_height_m,
+                      peak_period_s=c.peak_period_s, direction_deg=c.direction_deg,
+                      spectrum=c.spectrum, gamma=c.gamma)
+        for c in waves.all_components())
+    return SeaState(components=components, depth_m=depth_m)
+
+
+def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[UkcCase, list]:
+    """The solver's case of a resolved request (optionally at another water depth) and the
+    defaults the request left to the check."""
+    defaults: list[str] = []
+    s = request.ship
+    hull = build_hull(s.hull)
+    water_spec = request.water
+    depth = water_spec.depth_now_m() if depth_m is None else depth_m
+    if water_spec.charted_depth_m is not None and water_spec.water_level_m is None \
+            and depth_m is None:
+        defaults.append("water.water_level_m: 0 m (chart datum)")
+    water = build_water(WaterSpec(depth_m=depth, density_kg_m3=water_spec.density_kg_m3,
+                                  channel=water_spec.channel))
+    if s.draft_fwd_m is None or s.draft_aft_m is None:
+        which = [n for n in ("draft_fwd_m", "draft_aft_m") if getattr(s, n) is None]
+        defaults.append(f"ship.{' and ship.'.join(which)}: the hull description's own")
+    ship = UkcShip(hull=hull, speed_m_s=knots_to_m_s(s.speed_kn), draft_aft_m=s.draft_aft_m,
+                   draft_fwd_m=s.draft_fwd_m, heading_deg=s.heading_deg,
+                   draft_density_kg_m3=s.draft_density_kg_m3, gm_m=s.gm_m, kg_m=s.kg_m,
+                   bilge_radius_m=s.bilge_radius_m, roll_radius_m=s.roll_radius_m,
+                   pitch_radius_m=s.pitch_radius_m,
+                   roll_damping_fraction=s.roll_damping_fraction,
+                   draft_uncertainty_m=s.draft_uncertainty_m, track_offset_m=s.track_offset_m,
+                   hull_at=hull_refloater(s.hull))
+    site = Site(depth_m=water.depth_m, density_kg_m3=water.density_kg_m3, channel=water.channel,
+                nautical_bottom_offset_m=water_spec.nautical_bottom_offset_m,
+                charted_depth_m=water_spec.charted_depth_m,
+                water_level_m=water_spec.water_level_m)
+    heel = None
+    if request.heel is not None:
+        heel = HeelInput(**request.heel.model_dump())
+    passing = None
+    if request.other is not None:
+        passing = PassingInput(hull=build_hull(request.other.hull, "other.hull"),
+                               speed_m_s=knots_to_m_s(request.other.speed_kn),
+                               separation_m=request.separation_m, kind=request.kind)
+    waves = None
+    if request.waves is not None and any(c.significant_height_m > 0
+                                         for c in request.waves.all_components()):
+        waves = sea_state(request.waves, depth) if request.methods.motions == "fast" else \
+            _DvkSea(tuple(request.waves.all_components()))
+    case = UkcCase(ship=ship, site=site, policy=build_policy(request.policy), waves=waves,
+                   heel=heel, passing=passing,
+                   allowances_m=tuple(sorted(request.allowances_m.items())),
+                   methods=Methods(squat=request.methods.squat,
+                                   motions=request.methods.motions))
+    return case, defaults
+
+
+class _DvkSea:
+    """The components of a sea, for the regular-wave (dvk) allowance."""
+
+    def __init__(self, components):
+        self.components = components
+
+
+def compute_check(request: UkcCheckRequest) -> dict:
+    """The answer to a resolved ``POST /v1/ukc-checks`` (without ``id``/``cached``).
+
+    Raises
+    ------
+    SolverError
+        Input the check refuses (field path relative to the request body).
+    """
+    start = time.perf_counter()
+    case, defaults = build_case(request)
+    built = time.perf_counter()
+    result = check_ukc(case)
+    checked = time.perf_counter()
+    timings = {"build_ms": (built - start) * 1e3, "check_ms": (checked - built) * 1e3}
+    answer_speed = None
+    if request.outputs.max_speed:
+        t = time.perf_counter()
+        answer_speed = max_speed(case, upper_kn=None)
+        timings["max_speed_ms"] = (time.perf_counter() - t) * 1e3
+    answer_draft = None
+    if request.outputs.max_draft:
+        t = time.perf_counter()
+        answer_draft = max_draft(case)
+        timings["max_draft_ms"] = (time.perf_counter() - t) * 1e3
+    table = []
+    if request.outputs.speed_table:
+        t = time.perf_counter()
+        table = [{"speed_kn": kn, "net_ukc_m": ukc, "verdict": verdict}
+                 for kn, ukc, verdict in speed_table(case)]
+        timings["speed_table_ms"] = (time.perf_counter() - t) * 1e3
+    timings["total_ms"] = (time.perf_counter() - start) * 1e3
+    least = next(p for p in result.points if p.name == "least")
+    answer = UkcCheckResponse(
+        id="", cached=False, ship_name=request.ship.name, hull_name=case.ship.hull.name,
+        verdict=result.verdict, margin_m=result.margin_m,
+        required_net_ukc_m=result.required_net_ukc_m, least_net_ukc_m=result.least_net_ukc_m,
+        limiting={"point": result.limiting_point, "term": result.limiting_term},
+        policy=result.policy, depth_m=result.depth_m, available_depth_m=result.available_depth_m,
+        charted_depth_m=request.water.charted_depth_m,
+        water_level_m=(request.water.water_level_m or 0.0)
+        if request.water.charted_depth_m is not None else None,
+        speed_kn=request.ship.speed_kn, draft_fwd_m=result.draft_fwd_m,
+        draft_aft_m=result.draft_aft_m, static_draft_m=result.static_draft_m,
+        gross_ukc_ratio=result.gross_ukc_ratio, depth_froude=result.depth_froude,
+        points=[{"name": p.name, "x_m": p.x_m, "y_m": p.y_m,
+                 "static_keel_depth_m": p.static_keel_depth_m, "allowances": p.allowances_m,
+                 "net_ukc_m": p.net_ukc_m} for p in result.points],
+        allowances={a.term: {"value_m": a.value_m if a.term != "squat" else
+                             least.allowances_m["squat"], "method": a.method,
+                             "source": a.source} for a in result.allowances},
+        max_speed_kn=answer_speed, max_draft_m=answer_draft, speed_table=table,
+        defaults_used=[*defaults, *result.defaults_used], warnings=list(result.warnings),
+        timings={k: round(v, 3) for k, v in timings.items()})
+    return answer.model_dump(exclude_none=True)
+
+
+def canonical_check(request: UkcCheckRequest) -> dict:
+    """The cache key's form of a resolved request: the physics and the policy (labels out)."""
+    data = request.model_dump(mode="json", exclude_none=True)
+    data["ship"].pop("name", None)
+    data["ship"]["hull"] = canonical_hull(request.ship.hull)
+    if request.other is not None:
+        data["other"].pop("name", None)
+        data["other"]["hull"] = canonical_hull(request.other.hull)
+    return {"model": MODEL_VERSION, "problem": "ukc_check", **rounded(data)}
+
+
+def check_through_cache(session_factory, request: UkcCheckRequest,
+                        api_key_id: str | None = None) -> tuple[dict, bool]:
+    """The answer to ``request`` and whether it was newly computed (stored either way)."""
+    with session_factory() as session:
+        resolved = resolve_stored_ships(request, session,
+                                        fields=("ship",) + (("other",) if request.other else ()))
+        key = request_hash(canonical_check(resolved))
+        row = repository.find_ukc_check(session, key)
+        if row is not None:
+            return {**row.result, "id": row.id, "cached": True,
+                    "ship_name": request.ship.name}, False
+    answer = compute_check(resolved)
+    with session_factory() as session:
+        row, created = repository.store_ukc_check(
+            session, key, "point", request.model_dump(mode="json"), answer,
+            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
+        return {**row.result, "id": row.id, "cached": not created}, created
+
+
+def stored_check(session, check_id: str) -> dict:
+    row = repository.get_ukc_check(session, check_id, kind="point")
+    if row is None:
+        raise NotFound(f"no stored UKC check {check_id!r}")
+    return {**row.result, "id": row.id, "cached": True}
+
+
+def list_checks(session, limit: int, offset: int, ship: str | None,
+                verdict: str | None) -> dict:
+    rows, total = repository.list_ukc_checks(session, "point", limit, offset, ship, verdict)
+    return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
+                       "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
+            "total": total, "limit": limit, "offset": offset}
