@@ -187,6 +187,13 @@ class SectionHull:
             return np.full_like(x, self.draft_m)
         return np.interp(x, self.x_m, self.keel_depth_m)
 
+    @cached_property
+    def waterplane_transverse_inertia_m4(self) -> float:
+        """Transverse second moment of the waterplane about the centreline,
+        ``I_T = int B(x)^3 / 12 dx``, m^4 (on the beam curve)."""
+        x = np.linspace(self.x_aft_m, self.x_fwd_m, 801)
+        return float(np.trapezoid(self.beam_at(x) ** 3 / 12.0, x))
+
     @property
     def max_keel_depth_m(self) -> float:
         """Deepest keel point below the still waterline, m."""

@@ -513,7 +513,9 @@ def _evaluate(case: UkcCase, hull: SectionHull, drafts: tuple[float, float],
         raise PhysicsError("water.depth_m", f"the ship's draft in this water "
                            f"({local_draft:.2f} m) is not less than the water depth "
                            f"({water.depth_m:.2f} m): she would be aground")
-    points = keel_points(hull)
+    points = ship.floated.get(("points", id(hull)))
+    if points is None:
+        points = ship.floated[("points", id(hull))] = keel_points(hull)
     keel = hull.keel_depth_at(points.x)
     squat, squat_method, squat_source, squat_warnings, froude = squat_term(
         case, hull, speed, water, points.x)

@@ -93,13 +93,11 @@ def transverse_metacentre_m(hull: SectionHull) -> tuple[float, float]:
     """``(KB, BM)`` of the hull upright, m.
 
     ``BM = I_T / V`` with the waterplane's transverse moment of inertia
-    ``I_T = int B(x)^3 / 12 dx`` integrated on the beam curve; ``KB`` by Morrish's formula
-    ``KB = T (5/6 - C_B / (3 C_WP))`` (the sections' vertical distribution is not in a section
-    table).
+    ``I_T = int B(x)^3 / 12 dx`` (:attr:`SectionHull.waterplane_transverse_inertia_m4`);
+    ``KB`` by Morrish's formula ``KB = T (5/6 - C_B / (3 C_WP))`` (the sections' vertical
+    distribution is not in a section table).
     """
-    x = np.linspace(hull.x_aft_m, hull.x_fwd_m, 801)
-    beam = hull.beam_at(x)
-    inertia = float(np.trapezoid(beam ** 3 / 12.0, x))
+    inertia = hull.waterplane_transverse_inertia_m4
     hydro = hull.hydrostatics
     kb = hydro.draft_m * (5.0 / 6.0 - min(hydro.block_coefficient, 1.0)
                           / (3.0 * min(hydro.waterplane_coefficient, 1.0)))
