@@ -490,3 +490,19 @@ def test_longer_exposure_never_gives_a_smaller_mpm(ship, exposure, factor, direc
     a = keel_motion(ship, sea, speed, 0.0, [0.0, ship.lpp_m], [0.0, 0.0], exposure)
     b = keel_motion(ship, sea, speed, 0.0, [0.0, ship.lpp_m], [0.0, 0.0], exposure * factor)
     assert np.all(b.mpm_m >= a.mpm_m * (1 - 1e-12))
+
+
+def test_wave_slope_roll_excitation_follows_the_effective_slope_in_long_waves():
+    """roll_excitation="wave_slope": in long beam waves roll -> r k (IMO's effective wave slope
+    r = 0.73 + 0.6 OG/T, here KG = 14 m, OG = 2 m: r = 0.83), phase +90 deg; JMO's -> 0."""
+    ship = MotionShip(200.0, 32.0, 12.0, 0.7, 2.0, roll_excitation="wave_slope", kg_m=14.0)
+    assert ship.effective_wave_slope == pytest.approx(0.73 + 0.6 * 2.0 / 12.0)
+    w = np.array([0.002, 0.004])                 # damping lag 2 zeta omega/omega_4 < 0.005
+    k = wavenumber(w, None)
+    r = closed_form_raos(ship, w, math.pi / 2, 0.0, None)
+    np.testing.assert_allclose(r.roll / (1j * k), ship.effective_wave_slope, rtol=5e-3)
+    jmo = closed_form_raos(SHIP, w, math.pi / 2, 0.0, None)
+    assert np.all(np.abs(jmo.roll) < 1e-6 * k)
+    with pytest.raises(InputError) as info:
+        MotionShip(200.0, 32.0, 12.0, 0.7, 2.0, roll_excitation="ikeda")
+    assert info.value.field == "ship.roll_excitation"

@@ -66,12 +66,19 @@ r44^2`` (``r44`` the roll radius of gyration *including* the added inertia: natu
 total roll damping as a fraction of critical, seed 001 eq 42's ``kappa``; JMO add a viscous
 fraction to the wave damping instead).
 
+JMO's moment vanishes in long waves (the fitted ``b44`` falls off as ``exp(b w^-1.3)``), where a
+free-floating ship's roll follows the wave slope: ``roll_excitation="wave_slope"`` replaces it
+by the effective wave slope moment of the IMO weather criterion, ``M = r C44 k sin(beta) sin(s)/s
+* 3 (sin x - x cos x) / x^3`` with ``x = k B sin(beta) / 2`` (the transverse distribution of
+the waterplane moment of a rectangle) and ``r = 0.73 + 0.6 OG / T`` (IMO 2008, IS Code Part A
+2.3; ``OG`` the height of G above the waterline, ``0 <= r <= 1``), keeping JMO's damping.
+
 Defaults: ``r44`` from the roll period of the IMO weather criterion ``T_4 = 2 C B / sqrt(GM)``,
 ``C = 0.373 + 0.023 B/T - 0.043 L/100`` (IMO 2008, IS Code Part A 2.3), i.e. ``r44 = C B
 sqrt(g) / pi``; ``C_WP = (1 + 2 C_b) / 3`` (Schneekluth & Bertram 1998); ``zeta = 0.2``
-(Yuan et al. 2014, seed 001 sec. 5.2.1: 0.2 matched the experiments of their supply ship;
-also the default of Fossen's MSS ``waveresponse345``) -- large for a lightly damped ship:
-give the ship's own value where known.
+(Yuan, Incecik & Day 2014, seed 001 sec. 5.1, eq 42: 0.2 matched the experiments of their
+supply ship; also the default of Fossen's MSS ``waveresponse345``) -- large for a lightly
+damped ship: give the ship's own value where known.
 """
 
 from __future__ import annotations
@@ -86,6 +93,7 @@ from solver.dispersion import wavenumber
 from solver.errors import InputError, PhysicsError
 from solver.validation import coefficient, finite_number, non_negative, positive
 
+ROLL_EXCITATIONS = ("jmo", "wave_slope")
 DEFAULT_ROLL_DAMPING_FRACTION = 0.2
 """Total roll damping as a fraction of critical when none is given (see the module notes)."""
 
@@ -115,6 +123,12 @@ class MotionShip:
         Total roll damping as a fraction of critical, in [0, 1); default 0.2 (module notes).
     waterplane_coefficient : float, optional
         ``C_WP``; default ``(1 + 2 C_b) / 3``.
+    roll_excitation : {"jmo", "wave_slope"}
+        The roll moment: JMO's Haskind relation (default), or the effective wave slope of the
+        IMO weather criterion (module notes).
+    kg_m : float, optional
+        Height of the centre of gravity above the keel, m, for ``"wave_slope"`` (default: at
+        the waterline).
     """
 
     lpp_m: float
@@ -126,6 +140,8 @@ class MotionShip:
     pitch_radius_m: float | None = None
     roll_damping_fraction: float = DEFAULT_ROLL_DAMPING_FRACTION
     waterplane_coefficient: float | None = None
+    roll_excitation: str = "jmo"
+    kg_m: float | None = None
 
     def __post_init__(self):
         for name in ("lpp_m", "beam_m", "draft_m"):
@@ -145,6 +161,10 @@ class MotionShip:
             raise InputError("ship.roll_damping_fraction",
                              f"must be below 1 (critical damping; got {zeta:g})")
         object.__setattr__(self, "roll_damping_fraction", zeta)
+        if self.roll_excitation not in ROLL_EXCITATIONS:
+            raise InputError("ship.roll_excitation", f"must be one of "
+                             f"{', '.join(ROLL_EXCITATIONS)} (got {self.roll_excitation!r})")
+        object.__setattr__(self, "kg_m", positive(self.kg_m, "ship.kg_m", optional=True))
         if self.waterplane_coefficient is not None:
             cw = coefficient(self.waterplane_coefficient, "ship.waterplane_coefficient")
             if cw < self.block_coefficient:
@@ -178,6 +198,12 @@ class MotionShip:
         """Pitch radius of gyration of the mass, m (given or ``L / sqrt(12)``)."""
         return self.pitch_radius_m if self.pitch_radius_m is not None else (
             self.lpp_m / math.sqrt(12.0))
+
+    @property
+    def effective_wave_slope(self) -> float:
+        """IMO's ``r = 0.73 + 0.6 OG / T`` (``OG = KG - T``), in [0, 1]."""
+        og = 0.0 if self.kg_m is None else self.kg_m - self.draft_m
+        return min(max(0.73 + 0.6 * og / self.draft_m, 0.0), 1.0)
 
     @property
     def roll_natural_frequency(self) -> float:
@@ -324,7 +350,14 @@ def closed_form_raos(ship: MotionShip, omega, beta_rad, speed_m_s: float,
     i44 = rho * volume * ship.roll_radius ** 2
     critical = 2.0 * math.sqrt(i44 * c44)
     damping = np.maximum(L * b44, ship.roll_damping_fraction * critical)
-    moment = 1j * sin_b * np.sqrt(rho * g * g * b44 / awe) * L * sinc
+    if ship.roll_excitation == "jmo":
+        moment = 1j * sin_b * np.sqrt(rho * g * g * b44 / awe) * L * sinc
+    else:
+        across = 0.5 * k * sin_b * ship.beam_m
+        _, shape = _shapes(across)
+        transverse = np.where(np.abs(across) < 1e-3, 1.0 - across * across / 10.0,
+                              3.0 * shape / np.where(np.abs(across) < 1e-3, 1.0, across))
+        moment = 1j * ship.effective_wave_slope * c44 * k * sin_b * sinc * transverse
     roll = moment / (c44 - we * we * i44 - 1j * we * damping)
     return Raos(omega=w, beta=beta, omega_e=we, heave=heave, pitch=pitch, roll=roll,
                 x_ref_m=ship.x_ref_m)
