@@ -18,8 +18,8 @@ def wavenumber(omega, depth_m: float | None, gravity: float = GRAVITY_M_S2) -> n
     """Wavenumber of the linear dispersion relation ``omega^2 = g k tanh(k h)``, rad/m.
 
     Newton's method on ``f(k) = g k tanh(kh) - omega^2`` (increasing and concave in ``k``),
-    started from the larger of the deep-water and shallow-water roots (both above the root);
-    after the first step the iterates approach the root monotonically from below; stopped at
+    started from the explicit approximation of Fenton & McKee (1990), ``k h = (omega^2 h / g)
+    coth((omega sqrt(h/g))^{3/2})^{2/3}`` (within 1.5 %), so that three or four steps reach
     1e-14 relative.
 
     Parameters
@@ -41,7 +41,9 @@ def wavenumber(omega, depth_m: float | None, gravity: float = GRAVITY_M_S2) -> n
     if depth_m is None or not np.isfinite(depth_m):
         return k_deep
     h = float(depth_m)
-    k = np.maximum(k_deep, w / np.sqrt(gravity * h))
+    nu = k_deep * h
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.where(nu > 0.0, k_deep / np.tanh(nu ** 0.75) ** (2.0 / 3.0), 0.0)
     positive = k > 0.0
     for _ in range(60):
         kh = k * h

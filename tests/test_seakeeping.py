@@ -447,6 +447,7 @@ def test_short_crested_is_the_weighted_sum_of_long_crested_seas():
                         3.0, 250.0, POINTS_X, POINTS_Y, 3600.0, options=opts)
     theta = np.linspace(-180.0, 180.0, n, endpoint=False) + 180.0 / n
     weights = np.cos(np.radians(theta) / 2) ** (2 * s)
+    weights[weights <= 1e-3 * weights.max()] = 0.0     # as keel_motion: no energy there
     weights /= weights.sum()
     total = np.zeros(4)
     for th, wt in zip(theta, weights, strict=True):
@@ -454,7 +455,7 @@ def test_short_crested_is_the_weighted_sum_of_long_crested_seas():
         one = keel_motion(SHIP, SeaState((WaveComponent(2.0, 9.0, 300.0 - th),), 25.0), 3.0,
                           250.0, POINTS_X, POINTS_Y, 3600.0, options=opts)
         total += wt * one.m0_m2
-    np.testing.assert_allclose(short.m0_m2, total, rtol=1e-5)   # directions < 1e-6 dropped
+    np.testing.assert_allclose(short.m0_m2, total, rtol=1e-10)
     head = keel_motion(SHIP, SeaState((WaveComponent(2.0, 9.0, 250.0, spreading_s=s),), 25.0),
                        0.0, 250.0, POINTS_X, POINTS_Y, 3600.0)
     assert head.roll_significant_rad > 0.0       # spread head seas roll the ship

@@ -313,13 +313,13 @@ def closed_form_raos(ship: MotionShip, omega, beta_rad, speed_m_s: float,
     """
     if not isinstance(ship, MotionShip):
         raise InputError("ship", "must be a MotionShip")
-    w, beta = np.broadcast_arrays(np.asarray(omega, dtype=float),
-                                  np.asarray(beta_rad, dtype=float))
+    w = np.asarray(omega, dtype=float)          # frequency-only factors on omega's shape,
+    beta = np.asarray(beta_rad, dtype=float)    # the rest broadcast with beta's
     U = float(speed_m_s)
     L, T = ship.lpp_m, ship.draft_m
     g = gravity
-    k = wavenumber(w, depth_m, g) if wavenumber_rad_m is None else np.broadcast_to(
-        np.asarray(wavenumber_rad_m, dtype=float), w.shape)
+    k = wavenumber(w, depth_m, g) if wavenumber_rad_m is None else np.asarray(
+        wavenumber_rad_m, dtype=float)
     cos_b, sin_b = np.cos(beta), np.sin(beta)
     we = w - k * U * cos_b
     awe = np.maximum(np.abs(we), 1e-9)
@@ -359,6 +359,7 @@ def closed_form_raos(ship: MotionShip, omega, beta_rad, speed_m_s: float,
                               3.0 * shape / np.where(np.abs(across) < 1e-3, 1.0, across))
         moment = 1j * ship.effective_wave_slope * c44 * k * sin_b * sinc * transverse
     roll = moment / (c44 - we * we * i44 - 1j * we * damping)
+    w, beta = np.broadcast_arrays(w, beta)
     return Raos(omega=w, beta=beta, omega_e=we, heave=heave, pitch=pitch, roll=roll,
                 x_ref_m=ship.x_ref_m)
 

@@ -138,14 +138,15 @@ class SeaState:
                 if s <= 0.0:
                     raise InputError(f"{prefix}.spreading_s", f"must be positive (got {s:g})")
 
-    def spectrum(self, index: int, omega) -> np.ndarray:
-        """Point spectrum of component ``index`` at ``omega`` (TMA in finite depth), m^2 s."""
+    def spectrum(self, index: int, omega, *, wavenumber_rad_m=None) -> np.ndarray:
+        """Point spectrum of component ``index`` at ``omega`` (TMA in finite depth), m^2 s
+        (``wavenumber_rad_m``: ``k(omega)`` when the caller has it)."""
         c = self.components[index]
         gamma = c.gamma if c.spectrum == "jonswap" else 1.0
         if self.depth_m is None:
             return spectra.jonswap(omega, c.significant_height_m, c.peak_period_s, gamma)
         return spectra.tma(omega, c.significant_height_m, c.peak_period_s, self.depth_m, gamma,
-                           self.hs_is_local)
+                           self.hs_is_local, wavenumber_rad_m=wavenumber_rad_m)
 
 
 # ====================================================================== options and result
@@ -160,7 +161,7 @@ class MotionOptions:
         moments within 1e-4 of a 1600-point grid for JONSWAP seas).
     n_directions : int
         Directions of a short-crested component (uniform over the circle; those with less
-        than 1e-6 of the peak weight dropped).
+        than 1e-3 of the peak weight dropped and the rest renormalised, so ``m0`` is kept).
     """
 
     n_frequencies: int = 120
@@ -285,15 +286,16 @@ def encounter_spectrum(omega, response, omega_e, omega_e_grid) -> np.ndarray:
 
 # ====================================================================== discretisation
 def _component_grid(sea: SeaState, index: int, n: int):
+    """Frequencies, wavenumbers and ``S(omega) d omega`` (trapezoidal) of a component."""
     c = sea.components[index]
     wp = 2.0 * math.pi / c.peak_period_s
-    x = np.geomspace(0.3, 8.0, n)
-    w = wp * x
-    weights = np.empty_like(w)                  # trapezoidal weights
+    w = wp * np.geomspace(0.3, 8.0, n)
+    k = wavenumber(w, sea.depth_m)
+    weights = np.empty_like(w)
     dw = np.diff(w)
     weights[0], weights[-1] = dw[0] / 2.0, dw[-1] / 2.0
     weights[1:-1] = (dw[:-1] + dw[1:]) / 2.0
-    return w, weights * sea.spectrum(index, w)
+    return w, k, weights * sea.spectrum(index, w, wavenumber_rad_m=k)
 
 
 def _spreading(s: float | None, n: int):
@@ -302,7 +304,7 @@ def _spreading(s: float | None, n: int):
         return np.zeros(1), np.ones(1)
     theta = np.linspace(-math.pi, math.pi, n, endpoint=False) + math.pi / n
     weights = np.cos(theta / 2.0) ** (2.0 * s)
-    keep = weights > 1e-6 * weights.max()        # directions carrying no energy dropped
+    keep = weights > 1e-3 * weights.max()        # directions carrying ~no energy dropped
     return theta[keep], weights[keep] / weights[keep].sum()
 
 
@@ -361,31 +363,36 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
         raise PhysicsError("water.depth_m", f"the ship's draft ({ship.draft_m:g} m) is not "
                            f"less than the water depth ({sea.depth_m:g} m)")
 
-    # ---- one flat list of (frequency, direction, weight) over all components
-    omegas, ks, betas, weights = [], [], [], []
+    # ---- each component on its own (frequency x direction) grid, evaluated 2-D (the
+    # frequency-only factors once per frequency), then flattened into one list
+    parts = []
     peak = []
     for i, c in enumerate(sea.components):
-        w, sw = _component_grid(sea, i, int(options.n_frequencies))
+        w, k, sw = _component_grid(sea, i, int(options.n_frequencies))
         theta, dw = _spreading(c.spreading_s, int(options.n_directions))
         beta0 = math.radians(heading_to_beta_deg(heading, c.direction_deg))
-        omegas.append(np.repeat(w, theta.size))
-        ks.append(np.repeat(wavenumber(w, sea.depth_m), theta.size))
-        betas.append(np.tile(beta0 + theta, w.size))
-        weights.append(np.outer(sw, dw).reshape(-1))
-        peak.append((2.0 * math.pi / c.peak_period_s, beta0, c))
-    omega = np.concatenate(omegas)
-    k = np.concatenate(ks)
-    beta = np.concatenate(betas)
-    weight = np.concatenate(weights)
-
-    omega_e = omega - k * U * np.cos(beta)
+        beta = (beta0 + theta)[None, :]
+        we = w[:, None] - k[:, None] * U * np.cos(beta)
+        if raos is None:
+            r = closed_form_raos(ship, w[:, None], beta, U, sea.depth_m,
+                                 wavenumber_rad_m=k[:, None])
+        else:
+            r = raos.at(w[:, None], beta, we)
+        parts.append((np.broadcast_to(w[:, None], we.shape).ravel(), we.ravel(),
+                      np.outer(sw, dw).ravel(), r.heave.ravel(), r.pitch.ravel(),
+                      r.roll.ravel()))
+        peak.append((2.0 * math.pi / c.peak_period_s, float(k[np.argmin(np.abs(
+            w - 2.0 * math.pi / c.peak_period_s))]), beta0, c))
+    omega, omega_e, weight, heave, pitch, roll = (np.concatenate(a) for a in zip(*parts,
+                                                                                 strict=True))
+    x_ref = ship.x_ref_m if raos is None else raos.x_ref_m
+    r = Raos(omega=omega, beta=np.zeros(0), omega_e=omega_e, heave=heave, pitch=pitch,
+             roll=roll, x_ref_m=x_ref)
     warnings = []
     if raos is None:
-        r: Raos = closed_form_raos(ship, omega, beta, U, sea.depth_m, wavenumber_rad_m=k)
         method, source = "closed_form", CLOSED_FORM_SOURCE
         warnings += validity_warnings(ship, U, sea.depth_m)
     else:
-        r = raos.at(omega, beta, omega_e)
         method, source = "table", raos.source
         if abs(raos.speed_m_s - U) > 0.05 * max(U, 1.0):
             warnings.append(f"RAO table computed at {raos.speed_m_s:.3g} m/s, used at "
@@ -396,39 +403,42 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
             warnings.append(f"{100 * outside:.1f} % of the wave energy lies outside the RAO "
                             f"table's frequencies ({lo:.3g}-{hi:.3g} rad/s)")
 
-    # ---- keel points: z = eta3 - (x - x_ref) eta5 + y eta4, all at once
-    z = (r.heave[None, :] - (px[:, None] - r.x_ref_m) * r.pitch[None, :]
-         + py[:, None] * r.roll[None, :])
-    power = z.real ** 2 + z.imag ** 2
-    we2 = omega_e * omega_e
-    m0 = power @ weight
-    m2 = power @ (we2 * weight)
+    # ---- keel points: z = eta3 - (x - x_ref) eta5 + y eta4 = v . (eta3, eta5, eta4).  The
+    # moments of every point follow from the 3 x 3 cross moments of the motions,
+    # m_n(p) = v_p^T Re(M_n) v_p with M_n = sum w |omega_e|^n a a^H (v real), so the cost
+    # does not grow with the number of points.
+    motions = np.stack([r.heave, r.pitch, r.roll])
+    weighted = motions * weight
+    cross0 = (weighted @ motions.conj().T).real
+    cross2 = ((weighted * (omega_e * omega_e)) @ motions.conj().T).real
+    v = np.stack([np.ones_like(px), -(px - r.x_ref_m), py])       # (3, p)
+    m0 = np.maximum(np.einsum("ip,ij,jp->p", v, cross0, v), 0.0)
+    m2 = np.maximum(np.einsum("ip,ij,jp->p", v, cross2, v), 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         tz = np.where(m2 > 0.0, 2.0 * math.pi * np.sqrt(m0 / m2), np.inf)
     n_cycles = np.where(np.isfinite(tz), exposure / tz, 0.0)
     mpm = most_probable_maximum(m0, n_cycles)
     prob = None if clearance is None else exceedance_probability(m0, n_cycles, clearance)
 
-    def significant(values):
-        return float(2.0 * math.sqrt((values.real ** 2 + values.imag ** 2) @ weight))
+    def significant(i):
+        return float(2.0 * math.sqrt(max(cross0[i, i], 0.0)))
 
-    warnings += _resonance_warnings(ship, peak, U, sea.depth_m)
+    warnings += _resonance_warnings(ship, peak, U)
     if np.any((n_cycles > 0.0) & (n_cycles < 10.0)):
         warnings.append(f"the exposure ({exposure:g} s) holds fewer than 10 motion cycles: "
                         "the most probable maximum is uncertain")
     return KeelMotion(
         points_x_m=px, points_y_m=py, sigma_m=np.sqrt(m0), m0_m2=m0, m2_m2_s2=m2, tz_s=tz,
         n_cycles=n_cycles, mpm_m=mpm, exceedance_probability=prob,
-        heave_significant_m=significant(r.heave), pitch_significant_rad=significant(r.pitch),
-        roll_significant_rad=significant(r.roll), x_ref_m=float(r.x_ref_m),
+        heave_significant_m=significant(0), pitch_significant_rad=significant(1),
+        roll_significant_rad=significant(2), x_ref_m=float(r.x_ref_m),
         exposure_s=exposure, method=method, source=source, warnings=tuple(warnings))
 
 
-def _resonance_warnings(ship: MotionShip, peaks, U: float, depth_m) -> list[str]:
+def _resonance_warnings(ship: MotionShip, peaks, U: float) -> list[str]:
     """Encounter period at a component's spectral peak near a natural period."""
     out = []
-    for wp, beta0, c in peaks:
-        kp = float(wavenumber(wp, depth_m))
+    for wp, kp, beta0, c in peaks:
         wep = abs(wp - kp * U * math.cos(beta0))
         if wep <= 0.0:
             continue

@@ -154,18 +154,21 @@ def jonswap(omega, hs_m: float, tp_s: float, gamma: float = 3.3,
     return c * pierson_moskowitz(w, hs_m, tp_s) * _peak_shape(w / wp, float(gamma))
 
 
-def kitaigorodskii_factor(omega, depth_m: float | None,
-                          gravity: float = GRAVITY_M_S2) -> np.ndarray:
+def kitaigorodskii_factor(omega, depth_m: float | None, gravity: float = GRAVITY_M_S2, *,
+                          wavenumber_rad_m=None) -> np.ndarray:
     """Kitaigorodskii's depth factor ``phi_K = tanh^2(kh) / (1 + 2kh / sinh(2kh))``.
 
     The exact ratio of ``k^-3 dk/d omega`` in depth ``h`` to its deep-water value (Bouws et al.
     1985; Kitaigorodskii et al. 1975), with ``k`` of ``omega^2 = g k tanh(kh)``.  1 in
-    deep water (``depth_m`` None or infinite).
+    deep water (``depth_m`` None or infinite).  ``wavenumber_rad_m``: ``k(omega)`` when the
+    caller has it.
     """
     w = _omega(omega)
     if depth_m is None or not np.isfinite(depth_m):
         return np.ones_like(w)
-    kh = wavenumber(w, depth_m, gravity) * float(depth_m)
+    k = wavenumber(w, depth_m, gravity) if wavenumber_rad_m is None else np.asarray(
+        wavenumber_rad_m, dtype=float)
+    kh = k * float(depth_m)
     out = np.ones_like(w)
     small = kh < 1e-8
     big = kh > 350.0
@@ -176,7 +179,8 @@ def kitaigorodskii_factor(omega, depth_m: float | None,
 
 
 def tma(omega, hs_m: float, tp_s: float, depth_m: float | None, gamma: float = 3.3,
-        hs_is_local: bool = True, gravity: float = GRAVITY_M_S2) -> np.ndarray:
+        hs_is_local: bool = True, gravity: float = GRAVITY_M_S2, *,
+        wavenumber_rad_m=None) -> np.ndarray:
     """TMA spectrum (Bouws, Guenther, Rosenthal & Vincent 1985): JONSWAP times ``phi_K``.
 
     Parameters
@@ -191,9 +195,12 @@ def tma(omega, hs_m: float, tp_s: float, depth_m: float | None, gamma: float = 3
         True (default): ``hs_m`` is the local significant height; the spectrum is rescaled so
         that its ``m0`` is ``hs_m^2 / 16`` (:func:`tma_rescale`).  False: ``hs_m`` is the deep-water
         height and the spectrum is ``S_J phi_K`` as it stands.
+    wavenumber_rad_m : array_like, optional
+        ``k(omega)`` in this depth when the caller has it.
     """
     w = _omega(omega)
-    spectrum = jonswap(w, hs_m, tp_s, gamma) * kitaigorodskii_factor(w, depth_m, gravity)
+    spectrum = jonswap(w, hs_m, tp_s, gamma) * kitaigorodskii_factor(
+        w, depth_m, gravity, wavenumber_rad_m=wavenumber_rad_m)
     if hs_is_local and depth_m is not None and np.isfinite(depth_m) and hs_m > 0.0:
         spectrum = spectrum * tma_rescale(hs_m, tp_s, depth_m, gamma, gravity)
     return spectrum
