@@ -510,3 +510,27 @@ def test_wave_slope_roll_excitation_follows_the_effective_slope_in_long_waves():
     with pytest.raises(InputError) as info:
         MotionShip(200.0, 32.0, 12.0, 0.7, 2.0, roll_excitation="ikeda")
     assert info.value.field == "ship.roll_excitation"
+
+
+def test_rao_table_of_the_closed_form_reproduces_it_on_both_sides():
+    """A table of the closed form on 0-180 deg (mirrored to port: roll reversed) against the
+    closed form itself, waves from starboard and from port: the table's bilinear
+    interpolation (0.01 rad/s, 5 deg) within 0.5 % (measured <= 0.1 %)."""
+    w = np.arange(0.05, 3.0, 0.01)
+    b = np.arange(0.0, 180.1, 5.0)
+    r = closed_form_raos(SHIP, w[:, None], np.radians(b)[None, :], 3.0, 20.0)
+    table = RaoTable(w, b, r.heave, r.pitch, r.roll, SHIP.x_ref_m, speed_m_s=3.0)
+    assert table.mirrored
+    full = RaoTable(w, np.arange(0.0, 359.0, 5.0),
+                    *(closed_form_raos(SHIP, w[:, None], np.radians(np.arange(0.0, 359.0, 5.0))
+                                       [None, :], 3.0, 20.0).__dict__[n]
+                      for n in ("heave", "pitch", "roll")), SHIP.x_ref_m, speed_m_s=3.0)
+    assert not full.mirrored
+    for direction in (310.0, 190.0):             # from starboard, from port (heading 250)
+        sea = SeaState((WaveComponent(2.0, 9.0, direction),), 20.0)
+        ref = keel_motion(SHIP, sea, 3.0, 250.0, POINTS_X, POINTS_Y, 3600.0)
+        for t in (table, full):
+            out = keel_motion(SHIP, sea, 3.0, 250.0, POINTS_X, POINTS_Y, 3600.0, raos=t)
+            np.testing.assert_allclose(out.sigma_m, ref.sigma_m, rtol=5e-3)
+            np.testing.assert_allclose(out.tz_s, ref.tz_s, rtol=5e-3)
+            assert out.method == "table"
