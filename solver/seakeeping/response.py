@@ -55,7 +55,6 @@ from solver.seakeeping.closed_form import (
 )
 from solver.seakeeping.closed_form import (
     MotionShip,
-    Raos,
     closed_form_raos,
     validity_warnings,
 )
@@ -386,8 +385,6 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
     omega, omega_e, weight, heave, pitch, roll = (np.concatenate(a) for a in zip(*parts,
                                                                                  strict=True))
     x_ref = ship.x_ref_m if raos is None else raos.x_ref_m
-    r = Raos(omega=omega, beta=np.zeros(0), omega_e=omega_e, heave=heave, pitch=pitch,
-             roll=roll, x_ref_m=x_ref)
     warnings = []
     if raos is None:
         method, source = "closed_form", CLOSED_FORM_SOURCE
@@ -407,11 +404,11 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
     # moments of every point follow from the 3 x 3 cross moments of the motions,
     # m_n(p) = v_p^T Re(M_n) v_p with M_n = sum w |omega_e|^n a a^H (v real), so the cost
     # does not grow with the number of points.
-    motions = np.stack([r.heave, r.pitch, r.roll])
+    motions = np.stack([heave, pitch, roll])
     weighted = motions * weight
     cross0 = (weighted @ motions.conj().T).real
     cross2 = ((weighted * (omega_e * omega_e)) @ motions.conj().T).real
-    v = np.stack([np.ones_like(px), -(px - r.x_ref_m), py])       # (3, p)
+    v = np.stack([np.ones_like(px), -(px - x_ref), py])          # (3, p)
     m0 = np.maximum(np.einsum("ip,ij,jp->p", v, cross0, v), 0.0)
     m2 = np.maximum(np.einsum("ip,ij,jp->p", v, cross2, v), 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -431,7 +428,7 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
         points_x_m=px, points_y_m=py, sigma_m=np.sqrt(m0), m0_m2=m0, m2_m2_s2=m2, tz_s=tz,
         n_cycles=n_cycles, mpm_m=mpm, exceedance_probability=prob,
         heave_significant_m=significant(0), pitch_significant_rad=significant(1),
-        roll_significant_rad=significant(2), x_ref_m=float(r.x_ref_m),
+        roll_significant_rad=significant(2), x_ref_m=float(x_ref),
         exposure_s=exposure, method=method, source=source, warnings=tuple(warnings))
 
 
