@@ -3,8 +3,9 @@
 The closed-form expressions of Jensen, Mansour & Olsen (2004, "Estimation of ship motions
 using closed-form expressions", Ocean Engineering 31, 61-85; "JMO") with the finite-depth
 incident wave.  Equation numbers below are JMO's as cited by public implementations (the
-paper's text itself was not available here): sec. 2 (eqs 2.5-2.13) for heave and pitch,
-sec. 3 for roll.
+paper's text itself was not available here; the number given to each individual equation is
+our reading of those citations, to be checked against the paper): sec. 2 (eqs 2.5-2.13) for
+heave and pitch, sec. 3 for roll.
 
 Axes, signs and phases
 ----------------------
