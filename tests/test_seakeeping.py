@@ -224,7 +224,8 @@ def test_mpm_is_the_mode_of_the_largest_of_n_rayleigh_amplitudes(n):
     mode = optimize.minimize_scalar(minus_log_density, bounds=(0.1, 10.0),
                                     method="bounded", options={"xatol": 1e-10}).x
     mpm = float(most_probable_maximum(m0, n))
-    # asymptotic formula: measured 0.95 % low at N = 200, 0.52 % at 1e3, 0.33 % at 1e4
+    # asymptotic formula: measured 0.90 % low at N = 200, 0.53 % at 1e3, 0.30 % at 1e4,
+    # 0.19 % at 1e5
     assert mpm == pytest.approx(mode, rel=0.012)
     assert mpm < mode
 
@@ -234,7 +235,7 @@ def test_exceedance_probability_against_monte_carlo_and_independent_maxima():
     m0, n = 0.3, 400
     amplitudes = np.sqrt(-2.0 * m0 * np.log(rng.random((20000, n))))   # Rayleigh(m0)
     largest = amplitudes.max(axis=1)
-    for c in (1.2, 1.5, 1.8, 2.1):
+    for c in (1.5, 1.8, 2.1, 2.4):              # p = 0.9999, 0.836, 0.227, 0.027
         p = float(exceedance_probability(m0, n, c))
         exact = 1.0 - (1.0 - math.exp(-c * c / (2 * m0))) ** n
         mc = float(np.mean(largest > c))
@@ -246,7 +247,8 @@ def test_exceedance_probability_against_monte_carlo_and_independent_maxima():
 
 def test_zero_crossing_period_against_a_simulated_record_in_following_seas():
     """Tz = 2 pi sqrt(m0/m2) with |omega_e| (the ship outruns part of the spectrum) against
-    zero up-crossings counted in a random-phase time series synthesised in the ship's frame."""
+    zero up-crossings counted in a random-phase time series synthesised in the ship's frame
+    (4000 components, 20000 s).  Measured: Tz +0.003 %, sigma -0.6 %."""
     ship = MotionShip(150.0, 25.0, 9.0, 0.75, 1.5)
     sea = SeaState((WaveComponent(2.0, 9.0, 0.0, "pierson_moskowitz"),))
     # 4 m/s following: omega_e folds at omega = g / 2U = 1.23 rad/s and changes sign at 2.45
@@ -282,7 +284,8 @@ def test_encounter_spectrum_holds_the_moments_in_head_and_following_seas():
         se = encounter_spectrum(w, s, we, grid)
         m0 = np.trapezoid(s, w)
         m2 = np.trapezoid(we * we * s, w)
-        # the fold (c_g = U) makes S_e singular (1/sqrt), bin-averaged on the grid
+        # the fold (c_g = U) makes S_e singular (1/sqrt), bin-averaged on the grid: measured
+        # within 1e-13 (m0) and 3e-8 (m2)
         assert np.trapezoid(se, grid) == pytest.approx(m0, rel=1e-4)
         assert np.trapezoid(grid * grid * se, grid) == pytest.approx(m2, rel=1e-3)
     # head seas (monotone): S_e = S / (d omega_e / d omega), 1 + 2 omega U / g in deep water
@@ -447,6 +450,7 @@ def test_short_crested_is_the_weighted_sum_of_long_crested_seas():
                         3.0, 250.0, POINTS_X, POINTS_Y, 3600.0, options=opts)
     theta = np.linspace(-180.0, 180.0, n, endpoint=False) + 180.0 / n
     weights = np.cos(np.radians(theta) / 2) ** (2 * s)
+    weights[weights <= 1e-3 * weights.max()] = 0.0     # as keel_motion: no energy there
     weights /= weights.sum()
     total = np.zeros(4)
     for th, wt in zip(theta, weights, strict=True):
@@ -454,7 +458,7 @@ def test_short_crested_is_the_weighted_sum_of_long_crested_seas():
         one = keel_motion(SHIP, SeaState((WaveComponent(2.0, 9.0, 300.0 - th),), 25.0), 3.0,
                           250.0, POINTS_X, POINTS_Y, 3600.0, options=opts)
         total += wt * one.m0_m2
-    np.testing.assert_allclose(short.m0_m2, total, rtol=1e-5)   # directions < 1e-6 dropped
+    np.testing.assert_allclose(short.m0_m2, total, rtol=1e-10)
     head = keel_motion(SHIP, SeaState((WaveComponent(2.0, 9.0, 250.0, spreading_s=s),), 25.0),
                        0.0, 250.0, POINTS_X, POINTS_Y, 3600.0)
     assert head.roll_significant_rad > 0.0       # spread head seas roll the ship
@@ -490,3 +494,43 @@ def test_longer_exposure_never_gives_a_smaller_mpm(ship, exposure, factor, direc
     a = keel_motion(ship, sea, speed, 0.0, [0.0, ship.lpp_m], [0.0, 0.0], exposure)
     b = keel_motion(ship, sea, speed, 0.0, [0.0, ship.lpp_m], [0.0, 0.0], exposure * factor)
     assert np.all(b.mpm_m >= a.mpm_m * (1 - 1e-12))
+
+
+def test_wave_slope_roll_excitation_follows_the_effective_slope_in_long_waves():
+    """roll_excitation="wave_slope": in long beam waves roll -> r k (IMO's effective wave slope
+    r = 0.73 + 0.6 OG/T, here KG = 14 m, OG = 2 m: r = 0.83), phase +90 deg; JMO's -> 0."""
+    ship = MotionShip(200.0, 32.0, 12.0, 0.7, 2.0, roll_excitation="wave_slope", kg_m=14.0)
+    assert ship.effective_wave_slope == pytest.approx(0.73 + 0.6 * 2.0 / 12.0)
+    w = np.array([0.002, 0.004])                 # damping lag 2 zeta omega/omega_4 < 0.005
+    k = wavenumber(w, None)
+    r = closed_form_raos(ship, w, math.pi / 2, 0.0, None)
+    np.testing.assert_allclose(r.roll / (1j * k), ship.effective_wave_slope, rtol=5e-3)
+    jmo = closed_form_raos(SHIP, w, math.pi / 2, 0.0, None)
+    assert np.all(np.abs(jmo.roll) < 1e-6 * k)
+    with pytest.raises(InputError) as info:
+        MotionShip(200.0, 32.0, 12.0, 0.7, 2.0, roll_excitation="ikeda")
+    assert info.value.field == "ship.roll_excitation"
+
+
+def test_rao_table_of_the_closed_form_reproduces_it_on_both_sides():
+    """A table of the closed form on 0-180 deg (mirrored to port: roll reversed) against the
+    closed form itself, waves from starboard and from port: the table's bilinear
+    interpolation (0.01 rad/s, 5 deg) within 0.5 % (measured <= 0.1 %)."""
+    w = np.arange(0.05, 3.0, 0.01)
+    b = np.arange(0.0, 180.1, 5.0)
+    r = closed_form_raos(SHIP, w[:, None], np.radians(b)[None, :], 3.0, 20.0)
+    table = RaoTable(w, b, r.heave, r.pitch, r.roll, SHIP.x_ref_m, speed_m_s=3.0)
+    assert table.mirrored
+    full = RaoTable(w, np.arange(0.0, 359.0, 5.0),
+                    *(closed_form_raos(SHIP, w[:, None], np.radians(np.arange(0.0, 359.0, 5.0))
+                                       [None, :], 3.0, 20.0).__dict__[n]
+                      for n in ("heave", "pitch", "roll")), SHIP.x_ref_m, speed_m_s=3.0)
+    assert not full.mirrored
+    for direction in (310.0, 190.0):             # from starboard, from port (heading 250)
+        sea = SeaState((WaveComponent(2.0, 9.0, direction),), 20.0)
+        ref = keel_motion(SHIP, sea, 3.0, 250.0, POINTS_X, POINTS_Y, 3600.0)
+        for t in (table, full):
+            out = keel_motion(SHIP, sea, 3.0, 250.0, POINTS_X, POINTS_Y, 3600.0, raos=t)
+            np.testing.assert_allclose(out.sigma_m, ref.sigma_m, rtol=5e-3)
+            np.testing.assert_allclose(out.tz_s, ref.tz_s, rtol=5e-3)
+            assert out.method == "table"
