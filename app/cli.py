@@ -829,6 +829,59 @@ def check(
         raise typer.Exit(EXIT_NO_GO)
 
 
+@cli.command(help=(
+    "A transit over the tide: the UKC at every route point for one departure, or the tidal "
+    "window (which departures pass, the latest safe departure).  REQUEST is the body of POST "
+    "/v1/transits.  Exit code 0 go (a window: some departure passes), 3 no-go, 2 bad input."))
+def transit(
+    request: Annotated[Path, typer.Argument(help="JSON body of POST /v1/transits.")],
+    csv_path: Annotated[Path | None, typer.Option("--csv", help="Write the route points (and "
+                                                  "the departures) here.")] = None,
+    plot: Annotated[Path | None, typer.Option(help="Draw the UKC along the route and the "
+                                              "window (.png or .svg).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
+):
+    from app.schemas.transit import TransitRequest
+    from app.services.transit import compute_transit, transit_csv
+
+    if plot is not None and plot.suffix.lower() not in (".png", ".svg"):
+        fail(f"--plot: {plot} must end in .png or .svg")
+    answer = run_validated(TransitRequest, read_json_body(request), compute_transit)
+    if csv_path is not None:
+        csv_path.write_text(transit_csv(answer))
+    if plot is not None:
+        from app.services.plots import render, transit_figure
+
+        plot.write_bytes(render(transit_figure(answer), plot.suffix.lower()[1:]))
+    if as_json:
+        typer.echo(json.dumps(answer, indent=2))
+    else:
+        departure = answer["departure"]
+        typer.echo(f"{answer.get('ship_name') or 'ship'}: {answer['route_length_m'] / 1000:.1f}"
+                   f" km in {answer['passage_s'] / 60:.0f} min; required net UKC "
+                   f"{answer['required_net_ukc_m']:.2f} m ({answer['policy']})")
+        typer.echo(f"{'point':<20}{'chainage m':>11}{'time (UTC)':>22}{'level m':>9}"
+                   f"{'net UKC m':>11}{'margin m':>10}  limiting")
+        for p in departure["points"]:
+            typer.echo(f"{(p.get('name') or str(p['index']))[:19]:<20}{p['chainage_m']:>11.0f}"
+                       f"{p['time'][:19]:>22}{p['water_level_m']:>9.2f}{p['net_ukc_m']:>11.2f}"
+                       f"{p['margin_m']:>10.2f}  {p['limiting_term']} at the {p['keel_point']}"
+                       + (f" ({p['note']})" if p.get("note") else ""))
+        window = answer.get("window")
+        if window:
+            spans = ", ".join(f"{w['from'][:16]} to {w['to'][:16]}" for w in window["open"])
+            typer.echo(f"\nwindow: {spans or 'no departure passes'}")
+            if "latest_departure" in window:
+                typer.echo(f"latest safe departure {window['latest_departure']}")
+        for warning in answer["warnings"]:
+            typer.echo(f"warning: {warning}", err=True)
+        typer.echo(f"{'GO' if answer['verdict'] == 'go' else 'NO GO'}: departure "
+                   f"{departure['departure']}, margin {departure['margin_m']:+.3f} m at "
+                   f"{departure['limiting']['name']}")
+    if answer["verdict"] != "go":
+        raise typer.Exit(EXIT_NO_GO)
+
+
 def main() -> None:
     """Console-script entry point."""
     try:

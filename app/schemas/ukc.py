@@ -42,12 +42,13 @@ class UkcShipSpec(ShipSpec):
     bilge_radius_m: float | None = bounded(0.0, 20.0, default=None, description=(
         "Bilge radius, m (default from the midship coefficient)."))
     roll_radius_m: float | None = bounded(0.01, 40.0, default=None, description=(
-        "Roll radius of gyration, m (default 0.35 B)."))
+        "Roll radius of gyration with the added inertia (the one that sets the roll period), "
+        "m (default from the IMO weather criterion's roll period)."))
     pitch_radius_m: float | None = bounded(0.01, 200.0, default=None, description=(
-        "Pitch radius of gyration, m (default 0.25 Lpp)."))
-    roll_damping_fraction: float | None = bounded(0.0, 0.5, low_open=True, default=None,
-                                                  description="Roll damping, fraction of "
-                                                  "critical.")
+        "Pitch radius of gyration of the mass, m (default L / sqrt(12))."))
+    roll_damping_fraction: float | None = bounded(0.0, 0.95, low_open=True, default=None,
+                                                  description="Total roll damping, fraction "
+                                                  "of critical (default 0.2).")
     draft_uncertainty_m: float = bounded(0.0, 5.0, default=0.0, description=(
         "Allowance for the uncertainty of the drafts, m."))
 

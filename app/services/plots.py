@@ -180,3 +180,69 @@ def wave_pattern_figure(view: dict) -> Figure:
                  + ("" if encounter is None or not speed else
                     f", omega_e {encounter:.4g} rad/s"), fontsize="medium")
     return figure
+
+
+TERM_ORDER = ("fresh_water", "squat", "heel", "wave_motion")
+
+
+def transit_figure(answer: dict) -> Figure:
+    """A transit: the net UKC at each route point with the allowances stacked on it (up to
+    the gross clearance under the static draft) and the policy's requirement; below, the
+    window's margin over the departure time (or, for one departure, the water level met along
+    the route)."""
+    departure = answer["departure"]
+    points = departure["points"]
+    chainage = np.array([p["chainage_m"] for p in points]) / 1000.0
+    net = np.array([p["net_ukc_m"] for p in points])
+    terms = sorted({t for p in points for t in p["allowances"]},
+                   key=lambda t: (TERM_ORDER.index(t) if t in TERM_ORDER else 99, t))
+    figure = Figure(figsize=(11, 7.5), layout="constrained")
+    top, bottom = figure.subplots(2, 1)
+    spacing = np.diff(chainage).min() if chainage.size > 1 else 1.0
+    width = 0.6 * spacing
+    colours = ["tab:red" if p["verdict"] != "go" else "tab:blue" for p in points]
+    top.bar(chainage, np.maximum(net, 0.0), width=width, color=colours, alpha=0.45,
+            label="net UKC")
+    base = np.maximum(net, 0.0)
+    for term in terms:
+        values = np.array([p["allowances"].get(term, 0.0) for p in points])
+        if not values.any():
+            continue
+        top.bar(chainage, values, width=width, bottom=base, alpha=0.8, label=term)
+        base = base + values
+    required = answer["required_net_ukc_m"]
+    top.axhline(required, color="red", ls="--", lw=1.2, label=f"required {required:.2f} m")
+    top.set_xlabel("chainage (km)")
+    top.set_ylabel("clearance (m)")
+    top.grid(True, alpha=0.3)
+    top.legend(loc="upper right", fontsize="small", ncol=3)
+    top.set_title(f"departure {departure['departure']}: {departure['verdict'].upper()}, "
+                  f"margin {departure['margin_m']:+.2f} m at {departure['limiting']['name']}")
+    window = answer.get("window")
+    if window:
+        from datetime import datetime
+
+        times = [datetime.fromisoformat(d["time"].replace("Z", "+00:00"))
+                 for d in window["departures"]]
+        margins = np.array([d["margin_m"] for d in window["departures"]])
+        bottom.plot(times, margins, color="black", lw=1.2)
+        bottom.fill_between(times, margins, 0.0, where=margins >= 0.0, color="tab:green",
+                            alpha=0.4, label="departures that pass")
+        bottom.fill_between(times, margins, 0.0, where=margins < 0.0, color="tab:red",
+                            alpha=0.3, label="no-go")
+        bottom.axhline(0.0, color="grey", lw=0.8)
+        bottom.set_xlabel("departure (UTC)")
+        bottom.set_ylabel("least margin (m)")
+        bottom.legend(loc="best", fontsize="small")
+        latest = window.get("latest_departure", "none")
+        bottom.set_title(f"tidal window: latest safe departure {latest}")
+        bottom.tick_params(axis="x", labelrotation=25)
+    else:
+        bottom.plot(chainage, [p["water_level_m"] for p in points], marker="o")
+        bottom.set_xlabel("chainage (km)")
+        bottom.set_ylabel("water level met (m above CD)")
+    bottom.grid(True, alpha=0.3)
+    figure.suptitle(f"{answer.get('ship_name') or 'ship'}: transit of "
+                    f"{answer['route_length_m'] / 1000.0:.1f} km in "
+                    f"{answer['passage_s'] / 60.0:.0f} min ({answer['policy']})")
+    return figure

@@ -14,17 +14,19 @@ METHOD = ("slender-body shallow-water theory: Tuck (1966) subcritical, Tuck (196
           "supercritical; canal by images, dredged channel after Beck, Newman & Tuck (1975)")
 
 
+def build_channel(channel) -> OpenWater | Canal | DredgedChannel:
+    """The solver's channel for a request's ``channel``."""
+    if channel.kind == "canal":
+        return Canal(channel.width_m)
+    if channel.kind == "dredged":
+        return DredgedChannel(channel.width_m, channel.outer_depth_m)
+    return OpenWater()
+
+
 def build_water(spec: WaterSpec) -> Water:
     """The solver's :class:`Water` for a request's ``water``."""
-    channel = spec.channel
-    if channel.kind == "canal":
-        solver_channel = Canal(channel.width_m)
-    elif channel.kind == "dredged":
-        solver_channel = DredgedChannel(channel.width_m, channel.outer_depth_m)
-    else:
-        solver_channel = OpenWater()
     try:
-        return Water(spec.depth_m, spec.density_kg_m3, solver_channel)
+        return Water(spec.depth_m, spec.density_kg_m3, build_channel(spec.channel))
     except SolverError as exc:
         field = exc.field if exc.field.startswith("water") else f"water.{exc.field}"
         raise type(exc)(field, exc.reason) from exc

@@ -89,7 +89,8 @@ class UkcShip:
     bilge_radius_m : float, optional
         Default: from the midship coefficient (:func:`solver.ukc.loading.bilge_radius_m`).
     roll_radius_m, pitch_radius_m : float, optional
-        Radii of gyration, m (default 0.35 B and 0.25 Lpp).
+        Radii of gyration, m: roll with the added inertia (default from the IMO weather
+        criterion's roll period), pitch of the mass (default L / sqrt(12)).
     draft_uncertainty_m : float
         Allowance for the uncertainty of the drafts, m.
     track_offset_m : float
@@ -466,21 +467,26 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
     if gm is None:
         raise InputError("ship.gm_m", "the metacentric height (gm_m) or kg_m is needed for the "
                          "roll in waves")
-    roll_radius = case.ship.roll_radius_m
-    if roll_radius is None:
-        roll_radius = 0.35 * hydro.beam_m
-        defaults.append(f"ship.roll_radius_m: {roll_radius:.2f} m (0.35 B, ITTC 7.5-02-07-04.1)")
-    pitch_radius = case.ship.pitch_radius_m
-    if pitch_radius is None:
-        pitch_radius = 0.25 * hydro.lpp_m
-        defaults.append(f"ship.pitch_radius_m: {pitch_radius:.2f} m (0.25 Lpp, ITTC "
-                        "7.5-02-07-04.1)")
     ship_kwargs = dict(lpp_m=hydro.lpp_m, beam_m=hydro.beam_m, draft_m=hydro.draft_m,
-                       block_coefficient=min(hydro.block_coefficient, 1.0), gm_m=gm,
-                       roll_radius_m=roll_radius, pitch_radius_m=pitch_radius)
+                       block_coefficient=min(hydro.block_coefficient, 1.0), gm_m=gm, kg_m=kg,
+                       roll_radius_m=case.ship.roll_radius_m,
+                       pitch_radius_m=case.ship.pitch_radius_m,
+                       waterplane_coefficient=min(hydro.waterplane_coefficient, 1.0))
     if case.ship.roll_damping_fraction is not None:
         ship_kwargs["roll_damping_fraction"] = case.ship.roll_damping_fraction
-    motion = keel_motion(MotionShip(**ship_kwargs), waves, speed, case.ship.heading_deg,
+    motion_ship = MotionShip(**ship_kwargs)
+    if case.ship.roll_radius_m is None:
+        defaults.append(f"ship.roll_radius_m: {motion_ship.roll_radius:.2f} m with the added "
+                        "inertia (from the IMO weather criterion's roll period)")
+    if case.ship.pitch_radius_m is None:
+        defaults.append(f"ship.pitch_radius_m: {motion_ship.pitch_radius:.2f} m (L / sqrt(12), "
+                        "a homogeneous box)")
+    if case.ship.roll_damping_fraction is None:
+        defaults.append(f"ship.roll_damping_fraction: {motion_ship.roll_damping_fraction:g} of "
+                        "critical")
+    if getattr(waves, "depth_m", None) != water.depth_m:
+        waves = replace(waves, depth_m=water.depth_m)  # the sea at the depth checked
+    motion = keel_motion(motion_ship, waves, speed, case.ship.heading_deg,
                          points.x, points.y, case.policy.exposure_s)
     sigma = np.asarray(motion.sigma_m, dtype=float)
     p = case.policy.wave_exceedance_probability
@@ -493,6 +499,12 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
         values = sigma * np.sqrt(2.0 * np.log(np.maximum(n / -math.log1p(-p), 1.0)))
         level = f"exceeded with probability {p:g} in {case.policy.exposure_s:g} s"
     warnings.extend(motion.warnings)
+    if any(_relative_angle_rad(c.direction_deg, case.ship.heading_deg) < math.radians(60.0)
+           for c in waves.components):
+        warnings.append("closed-form motions in head and bow-quartering seas: 15-40 % below "
+                        "a 3-D panel solution at the bow and stern at h/T 1.5 (the box form "
+                        "and deep-water coefficients; docs/seakeeping.md); add a margin or "
+                        "check with a 3-D wave run of this ship")
     return values, f"{motion.method} ({level})", motion.source, warnings
 
 

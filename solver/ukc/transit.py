@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from solver.errors import InputError, PhysicsError
-from solver.squat import OpenWater
+from solver.squat import DredgedChannel, OpenWater
 from solver.ukc.check import UkcCase, UkcResult, check_ukc
 from solver.validation import finite_number, positive
 
@@ -45,6 +45,8 @@ class RoutePoint:
     heading_deg : float
         Course on that leg, degrees true.
     channel : OpenWater | Canal | DredgedChannel
+        A dredged channel's ``outer_depth_m`` is charted (below chart datum), like
+        ``charted_depth_m``: the water level adds to both.
     waves : SeaState, optional
         The sea here (``None``: calm).
     name : str
@@ -167,12 +169,22 @@ class _PointModel:
         self._exact_cache: dict[float, UkcResult | None] = {}
 
     def exact(self, depth_m: float) -> UkcResult | None:
-        case = replace(self.case, site=replace(self.case.site, depth_m=float(depth_m)))
+        case = replace(self.case, site=replace(self.case.site, depth_m=float(depth_m),
+                                               channel=self.channel_at(depth_m)))
         try:
             return check_ukc(case)
         except PhysicsError as exc:
             self.last_refusal = exc.reason
             return None
+
+    def channel_at(self, depth_m: float):
+        """The point's channel with the water level: the depth beside a dredged trench is
+        charted too, and the level raises it as it raises the trench."""
+        channel = self.transit.points[self.index].channel
+        if isinstance(channel, DredgedChannel):
+            rise = float(depth_m) - self.transit.points[self.index].charted_depth_m
+            return DredgedChannel(channel.width_m, channel.outer_depth_m + rise)
+        return channel
 
     def nets(self, depths: np.ndarray) -> np.ndarray:
         """Net UKC at each keel point for each depth: shape (n, 5)."""
@@ -287,11 +299,14 @@ def _departure(transit: Transit, models, departure_s: float, times, levels, nets
             float(nets[j, k]), float(margins[j]), names[k], term, dict(keel.allowances_m),
             "go" if margins[j] >= 0.0 else "no_go"))
     worst = int(np.argmin(margins))
-    warnings: list[str] = []
+    where: dict[str, list[int]] = {}
     for model in models:
         r = next((r for r in model.results if r is not None), None)
-        if r is not None:
-            warnings.extend(f"point {model.index}: {w}" for w in r.warnings)
+        for w in (r.warnings if r is not None else ()):
+            where.setdefault(w, []).append(model.index)
+    warnings = [(f"every point: {w}" if len(at) == len(models) else
+                 f"point{'s' if len(at) > 1 else ''} {', '.join(map(str, at))}: {w}")
+                for w, at in where.items()]
     return DepartureAnswer(departure_s, "go" if margins.min() >= 0.0 else "no_go",
                            float(margins.min()), worst, tuple(answers),
                            tuple(dict.fromkeys(warnings)))

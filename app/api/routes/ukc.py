@@ -1,8 +1,9 @@
-"""``/v1/ukc-checks``: the UKC check at one place, stored and served from the cache."""
+"""``/v1/ukc-checks`` and ``/v1/transits``: the UKC check at one place and along a route over
+the tide, stored and served from the cache."""
 
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, HTTPException, Query, Request
+from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
 from sqlalchemy.orm import Session
 
 from app.api.deps import Principal, get_session, require_scope
@@ -10,8 +11,11 @@ from app.api.responses import json_response
 from app.api.routes.metrics import count_cache
 from app.db.engine import session_scope
 from app.schemas.base import ERROR_RESPONSES
+from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
+from app.services.plots import FORMATS, render, transit_figure
 from app.services.ships import NotFound
+from app.services.transit import list_transits, stored_transit, transit_csv, transit_through_cache
 from app.services.ukc import check_through_cache, list_checks, stored_check
 
 router = APIRouter(prefix="/v1", tags=["ukc"], responses=ERROR_RESPONSES)
@@ -49,3 +53,58 @@ def get_ukc_check(check_id: str, session: Annotated[Session, Depends(get_session
     except NotFound as exc:
         raise HTTPException(404, detail=[{"field": "check_id", "reason": str(exc),
                                           "type": "not_found"}]) from exc
+
+
+@router.post("/transits", response_model=TransitResponse, status_code=201,
+             summary="A transit over the tide: the UKC at every route point for one departure, "
+                     "or the tidal window over many",
+             responses={200: {"description": "Served from the cache (`cached: true`).",
+                              "model": TransitResponse}})
+def post_transit(body: TransitRequest, request: Request,
+                 principal: Annotated[Principal, Depends(require_scope("compute"))]):
+    engine = request.app.state.engine
+    answer, created = transit_through_cache(lambda: session_scope(engine), body,
+                                            api_key_id=principal.key_id)
+    count_cache(hit=not created)
+    return json_response(answer, status_code=201 if created else 200)
+
+
+@router.get("/transits", summary="Stored transits, newest first",
+            dependencies=[Depends(require_scope("read"))])
+def get_transits(session: Annotated[Session, Depends(get_session)],
+                 limit: Annotated[int, Query(ge=1, le=500)] = 50,
+                 offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
+                 ship: Annotated[str | None, Query(max_length=200)] = None) -> dict:
+    return list_transits(session, limit, offset, ship)
+
+
+def _stored_transit(session, transit_id: str) -> dict:
+    try:
+        return stored_transit(session, transit_id)
+    except NotFound as exc:
+        raise HTTPException(404, detail=[{"field": "transit_id", "reason": str(exc),
+                                          "type": "not_found"}]) from exc
+
+
+@router.get("/transits/{transit_id}", response_model=TransitResponse,
+            summary="A stored transit (JSON, or the route and departures as CSV)",
+            responses={200: {"content": {"text/csv": {}}}},
+            dependencies=[Depends(require_scope("read"))])
+def get_transit(transit_id: str, request: Request,
+                session: Annotated[Session, Depends(get_session)],
+                format: Annotated[Literal["json", "csv"] | None, Query()] = None):
+    answer = _stored_transit(session, transit_id)
+    if format == "csv" or (format is None and "text/csv" in request.headers.get("accept", "")):
+        return Response(transit_csv(answer), media_type="text/csv", headers={
+            "Content-Disposition": f'attachment; filename="transit-{transit_id}.csv"'})
+    return json_response(answer)
+
+
+@router.get("/transits/{transit_id}/plot.{fmt}",
+            summary="UKC along the route (allowances stacked) and the window over time",
+            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}},
+            dependencies=[Depends(require_scope("read"))])
+def plot_transit(transit_id: str, fmt: Literal["png", "svg"],
+                 session: Annotated[Session, Depends(get_session)]):
+    answer = _stored_transit(session, transit_id)
+    return Response(render(transit_figure(answer), fmt), media_type=FORMATS[fmt])

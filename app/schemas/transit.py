@@ -1,0 +1,207 @@
+"""``POST /v1/transits``: a route over the tide, for one departure or a tidal window."""
+
+from __future__ import annotations
+
+from datetime import datetime
+from typing import Annotated, Literal
+
+from pydantic import AwareDatetime, Field, model_validator
+
+from app.schemas.base import RequestModel, ResponseModel
+from app.schemas.ukc import (
+    COMPUTED_TERMS,
+    HeelSpec,
+    MethodsSpec,
+    PolicySpec,
+    UkcShipSpec,
+    WavesSpec,
+    bounded,
+)
+from app.schemas.water import ChannelSpec, OpenChannel
+
+Moment = Annotated[AwareDatetime, Field(strict=False)]
+"""An ISO 8601 time with its zone (JSON text, so not strict)."""
+
+MAX_ROUTE_POINTS = 2000
+MAX_SERIES = 100_000
+
+
+class RoutePointSpec(RequestModel):
+    """A route point (``chainage_m``, or ``lat_deg`` + ``lon_deg``) and the leg from it."""
+
+    name: str | None = Field(None, max_length=200)
+    chainage_m: float | None = bounded(0.0, 2e7, default=None, description=(
+        "Distance along the route, m."))
+    lat_deg: float | None = bounded(-90.0, 90.0, default=None, description="Latitude, deg N.")
+    lon_deg: float | None = bounded(-180.0, 180.0, default=None, description="Longitude, deg E.")
+    charted_depth_m: float = bounded(0.1, 1000.0, description=(
+        "Controlling charted depth here, m below chart datum."))
+    channel: ChannelSpec = Field(default_factory=OpenChannel)
+    speed_kn: float | None = bounded(0.0, 40.0, low_open=True, default=None, description=(
+        "Speed on the leg from here (default: ship.speed_kn), kn."))
+    heading_deg: float | None = bounded(-360.0, 360.0, default=None, description=(
+        "Course on the leg from here, deg true (default: from the waypoints; 0 by chainage)."))
+    waves: WavesSpec | None = Field(None, description="The sea here (default: the transit's).")
+
+    @model_validator(mode="after")
+    def _where(self):
+        by_chainage = self.chainage_m is not None
+        by_position = self.lat_deg is not None or self.lon_deg is not None
+        if by_chainage == by_position:
+            raise ValueError("give chainage_m, or lat_deg and lon_deg")
+        if by_position and (self.lat_deg is None or self.lon_deg is None):
+            raise ValueError("a waypoint needs both lat_deg and lon_deg")
+        return self
+
+
+class RouteSpec(RequestModel):
+    points: list[RoutePointSpec] = Field(min_length=2, max_length=MAX_ROUTE_POINTS)
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        kinds = {p.chainage_m is not None for p in self.points}
+        if len(kinds) > 1:
+            raise ValueError("give every point by chainage_m or every point by lat_deg/lon_deg")
+        return self
+
+
+class LevelSample(RequestModel):
+    time: Moment = Field(description="ISO 8601 with a zone, e.g. 2026-12-26T06:00Z.")
+    water_level_m: float = bounded(-20.0, 20.0, description="Level above chart datum, m.")
+
+
+class ConstituentSpec(RequestModel):
+    name: str = Field(max_length=8, description="Standard name: M2, S2, N2, K1, O1, ...")
+    amplitude_m: float = bounded(0.0, 10.0, description="Amplitude, m.")
+    phase_deg: float = bounded(-360.0, 360.0, description="Greenwich phase lag, deg.")
+
+
+class WaterLevelSpec(RequestModel):
+    """A series (forecast or gauge) or harmonic constituents, plus an optional residual."""
+
+    series: list[LevelSample] | None = Field(None, min_length=2, max_length=MAX_SERIES)
+    constituents: list[ConstituentSpec] | None = Field(None, min_length=1, max_length=68)
+    mean_level_m: float = bounded(-20.0, 20.0, default=0.0, description=(
+        "Z0 above chart datum, m (constituents)."))
+    latitude_deg: float | None = bounded(-90.0, 90.0, default=None, description=(
+        "Station latitude (constituents; default: the route's first waypoint)."))
+    residual_m: float = bounded(-10.0, 10.0, default=0.0, description=(
+        "Surge or offset added to every level, m."))
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.series is None) == (self.constituents is None):
+            raise ValueError("give series or constituents")
+        return self
+
+
+class WindowSpec(RequestModel):
+    from_: Moment = Field(alias="from", description="First departure (ISO 8601, zone).")
+    to: Moment = Field(description="Last departure.")
+    step_s: float = bounded(60.0, 86400.0, default=600.0, description="Between departures, s.")
+
+    model_config = {**RequestModel.model_config, "populate_by_name": True}
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.to < self.from_:
+            raise ValueError("to must not be before from")
+        if (self.to - self.from_).total_seconds() > 14 * 86400:
+            raise ValueError("a window spans at most 14 days")
+        return self
+
+
+TRANSIT_EXAMPLE = {
+    "ship": {"name": "Panamax box ship", "hull": {"library": "gourlay_containership"},
+             "speed_kn": 10.0, "draft_fwd_m": 12.0, "draft_aft_m": 12.2},
+    "route": {"points": [
+        {"name": "Fairway buoy", "chainage_m": 0.0, "charted_depth_m": 14.0},
+        {"name": "Bar", "chainage_m": 4000.0, "charted_depth_m": 12.6, "speed_kn": 8.0},
+        {"name": "Inner channel", "chainage_m": 9000.0, "charted_depth_m": 13.1,
+         "channel": {"kind": "dredged", "width_m": 250.0, "outer_depth_m": 8.0}},
+        {"name": "Berth", "chainage_m": 15000.0, "charted_depth_m": 14.5}]},
+    "water_level": {"constituents": [{"name": "M2", "amplitude_m": 1.6, "phase_deg": 40.0},
+                                     {"name": "S2", "amplitude_m": 0.5, "phase_deg": 80.0}],
+                    "mean_level_m": 2.0, "latitude_deg": 51.0},
+    "policy": {"net_ukc_m": 0.5, "net_ukc_percent_of_draft": 10.0},
+    "window": {"from": "2026-12-26T00:00:00Z", "to": "2026-12-27T00:00:00Z", "step_s": 600},
+}
+
+
+class TransitRequest(RequestModel):
+    model_config = {**RequestModel.model_config,
+                    "json_schema_extra": {"examples": [TRANSIT_EXAMPLE]}}
+
+    ship: UkcShipSpec
+    route: RouteSpec
+    water_level: WaterLevelSpec
+    density_kg_m3: float = bounded(990.0, 1040.0, default=1025.0, description=(
+        "Water density along the route, kg/m^3."))
+    nautical_bottom_offset_m: float = bounded(0.0, 10.0, default=0.0, description=(
+        "Nautical bottom below the charted bottom, m."))
+    waves: WavesSpec | None = None
+    heel: HeelSpec | None = None
+    allowances_m: dict[str, float] = Field(default_factory=dict, max_length=20)
+    policy: PolicySpec
+    methods: MethodsSpec = Field(default_factory=MethodsSpec)
+    departure: Moment | None = Field(None, description="One departure (ISO 8601, zone).")
+    window: WindowSpec | None = None
+
+    @model_validator(mode="after")
+    def _when(self):
+        if (self.departure is None) == (self.window is None):
+            raise ValueError("give departure (one time) or window (from, to, step_s)")
+        for name, value in self.allowances_m.items():
+            if name in COMPUTED_TERMS or not (0.0 <= value <= 20.0):
+                raise ValueError(f"allowances_m.{name}: a fixed allowance of 0-20 m that does "
+                                 "not name a computed term")
+        return self
+
+
+class TransitPointOut(ResponseModel):
+    index: int
+    name: str | None = None
+    chainage_m: float
+    time: datetime
+    water_level_m: float
+    depth_m: float
+    net_ukc_m: float
+    margin_m: float
+    keel_point: str
+    limiting_term: str
+    allowances: dict[str, float]
+    verdict: Literal["go", "no_go"]
+    note: str | None = None
+
+
+class DepartureOut(ResponseModel):
+    departure: datetime
+    verdict: Literal["go", "no_go"]
+    margin_m: float
+    limiting: dict
+    points: list[TransitPointOut]
+
+
+class WindowOut(ResponseModel):
+    open: list[dict] = Field(description="Intervals {from, to} of departures that pass.")
+    latest_departure: datetime | None = None
+    earliest_departure: datetime | None = None
+    step_s: float
+    departures: list[dict] = Field(description="{time, margin_m, verdict, limiting_index}.")
+
+
+class TransitResponse(ResponseModel):
+    id: str
+    cached: bool
+    ship_name: str | None = None
+    kind: Literal["departure", "window"]
+    verdict: Literal["go", "no_go"]
+    required_net_ukc_m: float
+    policy: str
+    route_length_m: float
+    passage_s: float
+    departure: DepartureOut = Field(description="The departure asked for, or the window's "
+                                    "best (largest margin).")
+    window: WindowOut | None = None
+    warnings: list[str]
+    timings: dict[str, float]
