@@ -386,7 +386,7 @@ def heel_term(case: UkcCase, hull: SectionHull, speed: float, water: Water,
         if radius is not None and math.isfinite(radius):
             phi += heel_in_turn_rad(speed, radius, kg, kb, gm, water.gravity_m_s2)
             methods.append("steady turn")
-            sources.append("PIANC WG 49 (2014) heel in a turn, tan(phi) = U^2 (KG - KB) / "
+            sources.append("PIANC 2014 (Report 121) heel in a turn, tan(phi) = U^2 (KG - KB) / "
                            "(g R GM)")
         if h.wind_speed_m_s is not None:
             area = h.lateral_area_m2

@@ -1,7 +1,7 @@
 """Heel and what it takes from under the bilge.
 
 Heel in a steady turn (the centrifugal force at G against the lateral hydrodynamic
-reaction, taken at the centre of buoyancy; PIANC WG 49 2014; the Finnish transport agency's
+reaction, taken at the centre of buoyancy; PIANC 2014, Report 121; the Finnish transport agency's
 squat calculator takes the same form)::
 
     tan(phi) = U^2 (KG - KB) / (g R GM)                                                  (1)

@@ -108,7 +108,7 @@ POLICY_PRESETS: dict[str, Policy] = {
                                        rule="max", name="net_15_percent_min_1_5_m",
                                        source="15 % of the static draft, at least 1.5 m"),
     "pianc_gross_1_10": Policy(gross_ukc_ratio=1.10, name="pianc_gross_1_10",
-                               source="PIANC WG 121 (2014), concept design: gross UKC ratio "
+                               source="PIANC 2014 (Report 121), concept design: gross UKC ratio "
                                       "h/T >= 1.10 in sheltered water without waves"),
 }
 """Named policies (``{"preset": NAME}`` in a request)."""
