@@ -307,54 +307,42 @@ def serve(host: Annotated[str | None, typer.Option(help="Interface (UKC_HOST).")
                                                       "beside the API (UKC_WORKERS).")] = None):
     """Run the service (embedded default: SQLite under ./data) with its job workers.
 
-    Migrates the database, starts the worker child processes, then the API.  Ctrl-C or
+    Migrates the database, starts the worker child processes under supervision (a dead one
+    is replaced with back-off and its job re-queued at once), then the API.  Ctrl-C or
     SIGTERM stops the API and then the workers (each after the job it is running).
     """
+    import functools
+
     import uvicorn
 
     from app.core.config import get_settings
+    from app.core.logging import configure_logging
     from app.db.migrate import upgrade_database
+    from app.jobs.supervisor import WorkerSupervisor
+    from app.main import create_app
 
     settings = get_settings()
     upgrade_database(settings.resolved_database_url)
-    children = start_workers(settings.workers if workers is None else workers)
+    count = settings.workers if workers is None else workers
+    if settings.ready_min_workers is None:
+        settings = settings.model_copy(update={"ready_min_workers": 1 if count > 0 else 0})
+    configure_logging(settings)
+    supervisor = WorkerSupervisor(settings, count).start()
     try:
-        uvicorn.run("app.main:create_app", factory=True, host=host or settings.host,
-                    port=port or settings.port, log_level=settings.log_level)
+        uvicorn.run(functools.partial(create_app, settings), factory=True,
+                    host=host or settings.host, port=port or settings.port,
+                    log_level=settings.log_level)
     finally:
-        stop_workers(children)
-
-
-def start_workers(count: int) -> list:
-    """Start ``count`` worker child processes that stop when this process goes."""
-    import os
-    import subprocess
-
-    from app.jobs.worker import BLAS_THREAD_VARIABLES
-
-    env = {**os.environ, **{name: os.environ.get(name, "1") for name in BLAS_THREAD_VARIABLES}}
-    command = [sys.executable, "-m", "app.cli", "worker", "--parent-pid", str(os.getpid())]
-    return [subprocess.Popen(command, env=env) for _ in range(max(count, 0))]
-
-
-def stop_workers(children: list, timeout_s: float = 30.0) -> None:
-    """SIGTERM the workers, wait for them to finish their job, then kill what remains."""
-    import subprocess
-
-    for child in children:
-        if child.poll() is None:
-            child.terminate()
-    for child in children:
-        try:
-            child.wait(timeout=timeout_s)
-        except subprocess.TimeoutExpired:
-            child.kill()
-            child.wait()
+        supervisor.stop()
 
 
 @cli.command()
 def worker(parent_pid: Annotated[int | None, typer.Option(help="Stop when this process "
-                                                          "exits (set by ukc serve).")] = None):
+                                                          "exits (set by ukc serve).")] = None,
+           worker_id: Annotated[str | None, typer.Option(help="The worker's id (set by ukc "
+                                                         "serve).")] = None,
+           migrate: Annotated[bool, typer.Option(help="Migrate the database first (ukc serve "
+                                                      "has done it for its children).")] = True):
     """Run a job worker against the configured database and queue (UKC_DATABASE_URL,
     UKC_QUEUE_URL); start as many as the machine can carry, here or on other machines."""
     from app.jobs.worker import limit_blas_threads
@@ -365,8 +353,9 @@ def worker(parent_pid: Annotated[int | None, typer.Option(help="Stop when this p
     from app.jobs.worker import run_worker
 
     settings = get_settings()
-    upgrade_database(settings.resolved_database_url)
-    run_worker(settings, parent_pid=parent_pid)
+    if migrate:
+        upgrade_database(settings.resolved_database_url)
+    run_worker(settings, parent_pid=parent_pid, worker_id=worker_id)
 
 
 db_cli = typer.Typer(no_args_is_help=True,

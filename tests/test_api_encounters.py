@@ -162,7 +162,8 @@ def test_admin_creates_and_revokes_keys(keyed_client):
 
 
 def test_readyz_checks_the_database(client):
-    assert client.get("/readyz").json() == {"status": "ready", "database": "ok", "queue": "ok"}
+    assert client.get("/readyz").json() == {"status": "ready", "database": "ok", "disk": "ok",
+                                            "queue": "ok", "workers": "ok", "live_workers": 0}
 
 
 def test_squat_of_a_stored_ship(client):

@@ -200,8 +200,8 @@ def test_an_unhandled_exception_is_logged_once_with_the_id_and_answered_500(buil
     response = client.get("/test/boom", headers={"X-Request-ID": "boom-1"})
     assert response.status_code == 500
     assert response.headers["X-Request-ID"] == "boom-1"
-    assert response.json()["detail"][0]["type"] == "internal_error"
-    assert "boom-1" in response.json()["detail"][0]["reason"]
+    assert response.json() == {"detail": [{"field": "", "type": "internal",
+                                           "reason": "internal error (request id boom-1)"}]}
     records = log_lines(capsys.readouterr().err)
     errors = [r for r in records if r["event"] == "unhandled exception"]
     assert len(errors) == 1
@@ -211,9 +211,9 @@ def test_an_unhandled_exception_is_logged_once_with_the_id_and_answered_500(buil
     access = access_lines(records)
     assert [(a["status"], a["level"], a["path"]) for a in access] == [(500, "error",
                                                                      "/test/boom")]
-    # re-raised, so test clients and servers see it as without the middleware
-    with pytest.raises(RuntimeError, match="kaboom"):
-        TestClient(app).get("/test/boom")
+    # not re-raised: an ordinary response (a re-raised exception makes uvicorn drop the
+    # keep-alive connection), even for a client that would raise server exceptions
+    assert TestClient(app).get("/test/boom").status_code == 500
 
 
 def test_uvicorn_report_of_an_already_logged_exception_is_dropped(build, capsys):

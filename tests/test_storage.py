@@ -39,7 +39,7 @@ from app.db.migrate import (
 )
 from app.models import ApiKey, Base, Encounter, Job, Ship
 
-TABLES = {"api_keys", "encounters", "jobs", "ships"}
+TABLES = {"api_keys", "encounters", "jobs", "ships", "workers", "readiness_probe"}
 BASE_TIME = datetime(2024, 3, 1, tzinfo=UTC)
 
 
@@ -88,9 +88,13 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert current_revision(database_url) is None
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == head_revision() == "0003"
-    assert {"result", "request_hash"} <= {c["name"] for c in _columns(database_url, "jobs")}
+    assert current_revision(database_url) == head_revision() == "0004"
+    assert {"result", "request_hash", "enqueued_at"} <= {
+        c["name"] for c in _columns(database_url, "jobs")}
 
+    downgrade_database(database_url, "0003")
+    assert "enqueued_at" not in {c["name"] for c in _columns(database_url, "jobs")}
+    assert not {"workers", "readiness_probe"} & table_names(database_url)
     downgrade_database(database_url, "0002")
     assert "request_hash" not in {c["name"] for c in _columns(database_url, "jobs")}
     downgrade_database(database_url, "0001")
@@ -101,7 +105,7 @@ def test_upgrade_downgrade_upgrade(database_url):
 
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == "0003"
+    assert current_revision(database_url) == "0004"
 
 
 def _columns(database_url: str, table: str) -> list[dict]:

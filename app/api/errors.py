@@ -3,9 +3,20 @@
 Body of a 422: ``{"detail": [{"field": "ship.hull.sections.x_m[2]", "reason": "...",
 "type": "...", "loc": [...]}]}``.  Field paths are relative to the request body, with list
 indices in brackets.
+
+An unavailable dependency is a 503 with ``Retry-After`` (``outage_of`` names it; the request
+middleware answers it): ``{"detail": [{"field": "", "reason": "the database is unavailable:
+...", "type": "unavailable"}]}`` -- the database unreachable or refusing work (SQLAlchemy
+``OperationalError``/``InterfaceError``, a connection invalidated, the pool exhausted; on
+SQLite only the outage messages: locked, full, read-only, I/O error, cannot open), the job
+queue unreachable (Redis ``ConnectionError``/``TimeoutError``), or the disk full (``ENOSPC``).
 """
 
 from __future__ import annotations
+
+import errno
+import sqlite3
+from dataclasses import dataclass
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -28,6 +39,86 @@ def field_path(loc) -> str:
         else:
             parts.append(("." if parts else "") + str(item))
     return "".join(parts)
+
+
+RETRY_AFTER_S = 5
+"""``Retry-After`` of a 503 for an unreachable database or queue, s."""
+DISK_FULL_RETRY_AFTER_S = 30
+"""``Retry-After`` of a 503 for a full disk, s (freeing space takes an operator)."""
+
+SQLITE_OUTAGE_MESSAGES = ("database or disk is full", "database is locked", "database is busy",
+                          "disk i/o error", "unable to open database file",
+                          "attempt to write a readonly database", "database table is locked")
+"""SQLite ``OperationalError`` texts that mean the database cannot serve now (the other
+``OperationalError`` texts -- ``no such table``, syntax errors -- are bugs: 500)."""
+DISK_FULL_MESSAGES = ("database or disk is full", "no space left on device")
+
+
+@dataclass(frozen=True)
+class Outage:
+    """An unavailable dependency: which (``database``, ``job queue``), why, when to retry."""
+
+    dependency: str
+    reason: str
+    retry_after_s: int
+
+    def detail(self) -> list[dict]:
+        return [{"field": "", "type": "unavailable",
+                 "reason": f"the {self.dependency} is unavailable: {self.reason}"}]
+
+
+def _chain(exc: BaseException):
+    """``exc``, the exceptions it wraps (cause, context, ``orig``) and group members."""
+    seen: set[int] = set()
+    todo = [exc]
+    while todo:
+        current = todo.pop(0)
+        if current is None or id(current) in seen:
+            continue
+        seen.add(id(current))
+        yield current
+        todo.extend(getattr(current, "exceptions", ()) or ())
+        todo.extend((getattr(current, "orig", None), current.__cause__, current.__context__))
+
+
+def _short(exc: BaseException) -> str:
+    text = str(getattr(exc, "orig", None) or exc).strip().splitlines()
+    return (text[0] if text else type(exc).__name__)[:200]
+
+
+def outage_of(exc: BaseException) -> Outage | None:
+    """The unavailable dependency ``exc`` reveals, or ``None`` (an ordinary failure: a 500)."""
+    from sqlalchemy import exc as sa_exc
+
+    try:
+        from redis import exceptions as redis_exc
+        redis_errors: tuple[type[BaseException], ...] = (redis_exc.ConnectionError,
+                                                         redis_exc.TimeoutError)
+    except ImportError:  # pragma: no cover - redis is a dependency
+        redis_errors = ()
+    for current in _chain(exc):
+        text = str(current).lower()
+        if any(m in text for m in DISK_FULL_MESSAGES) or (
+                isinstance(current, OSError) and current.errno == errno.ENOSPC):
+            dependency = "job queue" if isinstance(current, sqlite3.Error) and \
+                not isinstance(exc, sa_exc.SQLAlchemyError) else "database"
+            return Outage(dependency, f"the disk is full ({_short(current)})",
+                          DISK_FULL_RETRY_AFTER_S)
+        if redis_errors and isinstance(current, redis_errors):
+            return Outage("job queue", _short(current), RETRY_AFTER_S)
+        if isinstance(current, sa_exc.DBAPIError):
+            if current.connection_invalidated or isinstance(current, sa_exc.InterfaceError):
+                return Outage("database", _short(current), RETRY_AFTER_S)
+            if isinstance(current, sa_exc.OperationalError):
+                if not isinstance(current.orig, sqlite3.Error) or \
+                        any(m in text for m in SQLITE_OUTAGE_MESSAGES):
+                    return Outage("database", _short(current), RETRY_AFTER_S)
+        if isinstance(current, sa_exc.TimeoutError):  # the connection pool is exhausted
+            return Outage("database", _short(current), RETRY_AFTER_S)
+        if isinstance(current, sqlite3.OperationalError) and \
+                any(m in text for m in SQLITE_OUTAGE_MESSAGES):
+            return Outage("job queue", _short(current), RETRY_AFTER_S)
+    return None
 
 
 DISCRIMINATOR_FIELDS = {"problem_invalid": "problem"}

@@ -11,9 +11,15 @@
   (``event="request"``, ``method``, ``path`` template, ``status``, ``duration_ms``,
   ``request_id``, ``key``: ``sha256:<12 hex>`` for a ``UKC_API_KEYS`` key, the stored prefix
   ``ukc_xxxx`` for a key made through ``/v1/keys``, else ``anonymous``; never the key itself,
-  headers, query strings or bodies); feeds the request metrics; logs any unhandled exception
-  with the request ID and its traceback, answers it 500 (with the ID) and re-raises it (so
-  test clients see it, as with Starlette; uvicorn's second report of it is filtered out);
+  headers, query strings or bodies); feeds the request metrics; answers an unhandled exception
+  as an ordinary response and does not re-raise it (a re-raised exception makes uvicorn close
+  the keep-alive connection, and the client's next request on it fails with ECONNRESET): an
+  unavailable dependency (``app.api.errors.outage_of``: the database, the job queue, a full
+  disk) is a 503 with ``Retry-After`` naming it, logged as a warning without traceback;
+  anything else is logged with the request ID and its traceback and answered 500
+  ``{"detail": [{"field": "", "reason": "internal error (request id ...)", "type":
+  "internal"}]}``.  Only an exception raised after the response began and before it ended is
+  re-raised, since a half-sent response can only be cut off;
 - ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``;
 - ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``.
 
@@ -32,6 +38,7 @@ import uuid
 import structlog
 from fastapi import FastAPI
 
+from app.api.errors import outage_of
 from app.api.ratelimit import (
     SCOPE_IDENTITY_KEY,
     ClientIdentity,
@@ -125,10 +132,23 @@ class RouteTemplates:
         return fallback
 
 
-def _internal_error_body(request_id: str) -> bytes:
+def internal_error_body(request_id: str) -> bytes:
+    """The body of a 500: ``{"detail": [{"field": "", "reason": "internal error (request id
+    ...)", "type": "internal"}]}``."""
     return json.dumps({"detail": [{
-        "field": "", "type": "internal_error",
-        "reason": f"internal error; quote request ID {request_id} when reporting it"}]}).encode()
+        "field": "", "type": "internal",
+        "reason": f"internal error (request id {request_id})"}]}).encode()
+
+
+def error_response(exc: Exception, request_id: str) -> tuple[int, list, bytes]:
+    """Status, headers and body answering the unhandled ``exc``: 503 with ``Retry-After`` for
+    an unavailable dependency, else 500."""
+    outage = outage_of(exc)
+    if outage is None:
+        return 500, [(b"content-type", b"application/json")], internal_error_body(request_id)
+    body = json.dumps({"detail": outage.detail()}).encode()
+    return 503, [(b"content-type", b"application/json"),
+                 (b"retry-after", str(outage.retry_after_s).encode())], body
 
 
 class RequestContextMiddleware:
@@ -166,15 +186,18 @@ class RequestContextMiddleware:
         method = scope.get("method", "")
         method = method if method in HTTP_METHODS else "OTHER"
         status: int | None = None
+        complete = False  # the whole response has been sent
 
         async def send_with_id(message):
-            nonlocal status
+            nonlocal status, complete
             if message["type"] == "http.response.start":
                 status = message["status"]
                 headers = [(k, v) for k, v in message.get("headers", ())
                            if k.lower() != REQUEST_ID_HEADER]
                 headers.append((REQUEST_ID_HEADER, request_id_bytes))
                 message = {**message, "headers": headers}
+            elif message["type"] == "http.response.body" and not message.get("more_body"):
+                complete = True
             await send(message)
 
         log_tokens = structlog.contextvars.bind_contextvars(request_id=request_id)
@@ -183,18 +206,23 @@ class RequestContextMiddleware:
         try:
             await self.app(scope, receive, send_with_id)
         except Exception as exc:
-            error_log.exception("unhandled exception", method=method,
-                                path=self.templates(scope)
-                                or route_path(scope)[:LOGGED_RAW_PATH_CHARS])
+            path = self.templates(scope) or route_path(scope)[:LOGGED_RAW_PATH_CHARS]
+            code, headers, body = error_response(exc, request_id)
+            if code == 503:
+                error_log.warning("dependency unavailable", method=method, path=path,
+                                  error=f"{type(exc).__name__}: {str(exc)[:300]}")
+            else:
+                error_log.exception("unhandled exception", method=method, path=path)
             mark_logged(exc)
             if status is None:
-                body = _internal_error_body(request_id)
-                await send_with_id({"type": "http.response.start", "status": 500,
-                                    "headers": [(b"content-type", b"application/json"),
-                                                (b"content-length", str(len(body)).encode())]})
+                await send_with_id({"type": "http.response.start", "status": code,
+                                    "headers": [*headers, (b"content-length",
+                                                           str(len(body)).encode())]})
                 await send({"type": "http.response.body", "body": body})
-            status = 500
-            raise
+                status = code
+            elif not complete:
+                raise  # half a response was sent: only cutting the connection ends it
+            # else: the response was whole (the error came after it): it stands as sent
         except BaseException:  # cancelled: the client went away
             if status is None:
                 status = CLIENT_CLOSED_REQUEST

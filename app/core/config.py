@@ -35,8 +35,17 @@ class Settings(BaseSettings):
                                    "refreshed, s.")
     job_stale_s: float = Field(30.0, description="A running job whose heartbeat is older than "
                                "this is re-queued (or failed after its last attempt), s.")
+    job_reenqueue_s: float = Field(30.0, description="A queued job last put on the queue longer "
+                                   "ago than this is put again when the queue holds fewer "
+                                   "messages than there are queued jobs (the queue lost them), "
+                                   "s.")
     job_max_attempts: int = Field(3, description="Attempts a job gets before it fails.")
     workers: int = Field(1, description="Worker processes `ukc serve` starts beside the API.")
+    ready_min_workers: int | None = Field(None, description="Live workers (beaten within "
+                                          "`job_stale_s`) `/readyz` requires; empty: 1 under "
+                                          "`ukc serve` when it starts workers, else 0.")
+    worker_restart_max_s: float = Field(30.0, description="Longest back-off before `ukc serve` "
+                                        "restarts a dead worker again, s.")
     rate_limit_per_minute: int = Field(600, description="Requests per minute allowed to one "
                                        "API key (or one client address without keys); 0 = "
                                        "unlimited.")

@@ -14,12 +14,22 @@ from collections.abc import Sequence
 from datetime import datetime
 from typing import Any, TypeVar
 
-from sqlalchemy import ColumnElement, Select, func, or_, select
+from sqlalchemy import ColumnElement, Select, delete, func, or_, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, defer
 
-from app.models import API_KEY_SCOPES, JOB_STATUSES, ApiKey, Encounter, Job, Ship
-from app.models.base import KIND_LENGTH, NAME_LENGTH, require_aware, utc_now
+from app.models import (
+    API_KEY_SCOPES,
+    JOB_STATUSES,
+    READINESS_PROBE_ID,
+    ApiKey,
+    Encounter,
+    Job,
+    ReadinessProbe,
+    Ship,
+    Worker,
+)
+from app.models.base import KIND_LENGTH, NAME_LENGTH, new_id, require_aware, utc_now
 
 API_KEY_TOKEN_BYTES = 32
 API_KEY_MARKER = "ukc_"
@@ -216,14 +226,19 @@ def touch_api_key(session: Session, key: ApiKey) -> None:
 
 def create_job(session: Session, kind: str, payload: dict[str, Any],
                api_key_id: str | None = None, max_attempts: int = 3,
-               request_hash: str | None = None) -> Job:
-    """Queue a job of ``kind`` with ``payload`` (status ``queued``, no attempt made yet);
-    ``request_hash`` is the canonical hash of what it computes, if it is cacheable."""
+               request_hash: str | None = None, result_ref: str | None = None) -> Job:
+    """Queue a job of ``kind`` with ``payload`` (status ``queued``, no attempt made yet,
+    ``enqueued_at`` now: the caller puts it on the queue next); ``request_hash`` is the
+    canonical hash of what it computes, if it is cacheable; ``result_ref`` where its result
+    will be read, ``{id}`` standing for the job's id (``"/v1/batches/{id}"``)."""
     if max_attempts < 1:
         raise ValueError(f"max_attempts must be at least 1 (got {max_attempts})")
-    job = Job(kind=_check_text("kind", kind, KIND_LENGTH), payload=payload,
+    job_id = new_id()
+    job = Job(id=job_id, kind=_check_text("kind", kind, KIND_LENGTH), payload=payload,
+              result_ref=None if result_ref is None else result_ref.format(id=job_id),
               api_key_id=api_key_id, max_attempts=max_attempts, status="queued", attempts=0,
-              progress=0.0, cancel_requested=False, request_hash=request_hash)
+              progress=0.0, cancel_requested=False, request_hash=request_hash,
+              enqueued_at=utc_now())
     session.add(job)
     session.flush()
     return job
@@ -254,3 +269,45 @@ def list_jobs(session: Session, limit: int, offset: int, status: str | None = No
         conditions.append(Job.kind == kind)
     return _page(session, select(Job), conditions, (Job.created_at.desc(), Job.id.desc()),
                  limit, offset)
+
+
+# --- workers and readiness ---------------------------------------------------------------------
+
+def beat_worker(session: Session, worker_id: str, host: str, pid: int) -> None:
+    """Record that worker ``worker_id`` is alive now (its row is made at the first beat)."""
+    now = utc_now()
+    seen = session.execute(update(Worker).where(Worker.id == worker_id)
+                           .values(last_seen_at=now)).rowcount
+    if not seen:
+        session.add(Worker(id=_check_text("worker_id", worker_id, NAME_LENGTH),
+                           host=host[:NAME_LENGTH], pid=pid, started_at=now, last_seen_at=now))
+        session.flush()
+
+
+def remove_worker(session: Session, worker_id: str) -> None:
+    """Forget worker ``worker_id`` (it stopped, or was found dead)."""
+    session.execute(delete(Worker).where(Worker.id == worker_id))
+
+
+def count_live_workers(session: Session, seen_since: datetime) -> int:
+    """How many workers beat at or after ``seen_since``."""
+    since = require_aware(seen_since, "seen_since")
+    return int(session.scalar(select(func.count()).select_from(Worker)
+                              .where(Worker.last_seen_at >= since)) or 0)
+
+
+def prune_workers(session: Session, seen_before: datetime) -> int:
+    """Delete the rows of workers silent since before ``seen_before``; how many went."""
+    before = require_aware(seen_before, "seen_before")
+    return session.execute(delete(Worker).where(Worker.last_seen_at < before)).rowcount
+
+
+def touch_readiness_probe(session: Session) -> None:
+    """Write the readiness row (made if missing), proving that the database takes writes."""
+    now = utc_now()
+    written = session.execute(update(ReadinessProbe)
+                              .where(ReadinessProbe.id == READINESS_PROBE_ID)
+                              .values(checked_at=now)).rowcount
+    if not written:
+        session.add(ReadinessProbe(id=READINESS_PROBE_ID, checked_at=now))
+        session.flush()

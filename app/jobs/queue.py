@@ -8,6 +8,7 @@ Embedded default: huey's SQLite storage in ``<data_dir>/queue.db``; ``UKC_QUEUE_
 
 from __future__ import annotations
 
+import sqlite3
 import threading
 from pathlib import Path
 
@@ -19,11 +20,16 @@ _queues: dict[tuple[str, str], object] = {}
 _lock = threading.Lock()
 
 
+PING_TIMEOUT_S = 2.0
+"""How long ``ping`` waits for the SQLite queue's write lock."""
+
+
 class JobQueue:
     """Put job ids on the queue and take them off (``None`` when it is empty)."""
 
-    def __init__(self, huey):
+    def __init__(self, huey, sqlite_path: str | None = None):
         self.huey = huey
+        self.sqlite_path = sqlite_path
         self._task = huey.task(name="run_job", retries=0)(_run_job_placeholder)
 
     def put(self, job_id: str) -> None:
@@ -36,8 +42,19 @@ class JobQueue:
         return message.args[0]
 
     def ping(self) -> None:
-        """Raise if the queue's storage cannot be reached."""
-        self.huey.pending_count()
+        """Raise if the queue cannot take a message now: Redis must accept a write (a key
+        ``<name>.ping`` that expires), the SQLite queue must grant its write lock within
+        ``PING_TIMEOUT_S``."""
+        if self.sqlite_path is None:
+            self.huey.storage.conn.set(f"{self.huey.name}.ping", "1", ex=60)
+            return
+        connection = sqlite3.connect(self.sqlite_path, timeout=PING_TIMEOUT_S,
+                                     isolation_level=None)
+        try:
+            connection.execute("BEGIN IMMEDIATE")
+            connection.execute("ROLLBACK")
+        finally:
+            connection.close()
 
     def pending(self) -> int:
         return self.huey.pending_count()
@@ -64,6 +81,7 @@ def get_queue(settings: Settings) -> JobQueue:
             if url.startswith("redis://") or url.startswith("rediss://"):
                 huey = RedisHuey(name, url=url, results=False, blocking=True,
                                  read_timeout=1)
+                path = None
             elif url.startswith("sqlite:///"):
                 path = url[len("sqlite:///"):]
                 Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -71,5 +89,5 @@ def get_queue(settings: Settings) -> JobQueue:
             else:
                 raise ValueError("UKC_QUEUE_URL must be redis://... or sqlite:///... "
                                  f"(got {url.split('://')[0]}://...)")
-            queue = _queues[(url, name)] = JobQueue(huey)
+            queue = _queues[(url, name)] = JobQueue(huey, sqlite_path=path)
         return queue

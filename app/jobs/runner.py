@@ -109,7 +109,8 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
             return _finish(engine, job_id, attempt, status="failed", error=error,
                            message=f"failed after {attempt} attempts")
         return _finish(engine, job_id, attempt, status="queued", error=error,
-                       message=f"attempt {attempt} failed; re-queued", final=False)
+                       message=f"attempt {attempt} failed; re-queued", final=False,
+                       enqueued_at=utc_now())
     return _finish(engine, job_id, attempt, status="done", result=result, progress=1.0,
                    message="done")
 

@@ -1,17 +1,39 @@
-"""Submit, read, cancel and re-queue jobs (the app-owned ``jobs`` table)."""
+"""Submit, read, cancel and re-queue jobs (the app-owned ``jobs`` table).
+
+The table is the truth and the queue only carries ids, so a job must run whatever happens to
+the queue:
+
+- ``submit_job`` stores the job first, then puts its id; when the queue cannot be reached the
+  job stays stored with ``enqueued_at = NULL`` and the submission still succeeds;
+- ``enqueue_lost_jobs`` (every worker, every reaper round) puts again the queued jobs never
+  enqueued, and those last enqueued more than ``UKC_JOB_REENQUEUE_S`` ago while the queue holds
+  fewer messages than there are queued jobs (a Redis restarted empty or flushed, a message
+  taken by a worker that died before claiming it);
+- ``reap_stale_jobs`` re-queues running jobs whose heartbeat went stale, and
+  ``requeue_jobs_of_worker`` at once those of a worker known dead (``ukc serve`` reaped it).
+
+A duplicate message is harmless: the claim (``app.jobs.runner.claim``) is a conditional UPDATE
+that only one delivery can win.
+"""
 
 from __future__ import annotations
 
 from datetime import timedelta
 
-from sqlalchemy import select, update
+from sqlalchemy import func, select, update
 
+from app.core.logging import get_logger
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.tasks import TASKS
 from app.models import Job, utc_now
 
 FINAL_STATUSES = ("done", "failed", "cancelled")
+QUEUE_DOWN_MESSAGE = "queued; the job queue is unreachable, the job is enqueued when it is back"
+SWEEP_BATCH = 500
+"""At most this many jobs are re-enqueued by one ``enqueue_lost_jobs`` round."""
+
+log = get_logger("ukc.jobs")
 
 
 def job_out(job: Job) -> dict:
@@ -26,16 +48,90 @@ def job_out(job: Job) -> dict:
 
 
 def submit_job(engine, queue, kind: str, payload: dict, api_key_id: str | None = None,
-               max_attempts: int = 3, request_hash: str | None = None) -> dict:
-    """Store a queued job and put its id on the queue.  Returns ``job_out`` of it."""
+               max_attempts: int = 3, request_hash: str | None = None,
+               result_ref: str | None = None) -> dict:
+    """Store a queued job and put its id on the queue.  Returns ``job_out`` of it.
+
+    The job is stored in one transaction (``result_ref``: ``{id}`` stands for its id), then
+    enqueued.  A database failure raises (nothing stored); a queue failure does not: the job
+    stays stored, marked never enqueued, and the workers' sweep enqueues it once the queue is
+    back (its ``message`` says so).
+    """
     if kind not in TASKS:
         raise ValueError(f"unknown job kind {kind!r}")
     with session_scope(engine) as session:
         job = repository.create_job(session, kind, payload, api_key_id=api_key_id,
-                                    max_attempts=max_attempts, request_hash=request_hash)
+                                    max_attempts=max_attempts, request_hash=request_hash,
+                                    result_ref=result_ref)
         out = job_out(job)
-    queue.put(out["id"])
+    if not enqueue(engine, queue, [out["id"]]):
+        out["message"] = QUEUE_DOWN_MESSAGE
     return out
+
+
+def enqueue(engine, queue, job_ids: list[str]) -> bool:
+    """Put ``job_ids`` on the queue (their ``enqueued_at`` is already set).
+
+    When the queue cannot be reached, the jobs not yet put are marked never enqueued
+    (``enqueued_at = NULL``, so the next ``enqueue_lost_jobs`` puts them at once) and ``False``
+    is returned; nothing is raised for the queue.  Whether that mark can be written does not
+    matter: a job with an old ``enqueued_at`` is found by the sweep too, only later.
+    """
+    for done, job_id in enumerate(job_ids):
+        try:
+            queue.put(job_id)
+        except Exception as exc:  # noqa: BLE001 - any queue failure: the sweep retries
+            left = job_ids[done:]
+            log.warning("job queue unreachable: jobs stored, enqueued later", jobs=left,
+                        error=f"{type(exc).__name__}: {exc}")
+            try:
+                with session_scope(engine) as session:
+                    session.execute(update(Job).where(Job.id.in_(left), Job.status == "queued")
+                                    .values(enqueued_at=None, message=QUEUE_DOWN_MESSAGE))
+            except Exception as mark_exc:  # noqa: BLE001 - found later by its old enqueued_at
+                log.warning("could not mark jobs as not enqueued", jobs=left,
+                            error=f"{type(mark_exc).__name__}: {mark_exc}")
+            return False
+    return True
+
+
+def enqueue_lost_jobs(engine, queue, reenqueue_after_s: float) -> list[str]:
+    """Put again the queued jobs that the queue may have lost; returns their ids.
+
+    Taken: queued jobs never enqueued (``enqueued_at`` NULL: the queue was down when they were
+    submitted or re-queued), and queued jobs last enqueued more than ``reenqueue_after_s`` ago
+    provided the queue holds fewer messages than there are queued jobs -- a healthy backlog
+    (every queued job has its message) is left alone, a queue restarted empty is refilled.
+    Raises when the queue cannot be reached (the caller tries again next round).
+    """
+    cutoff = utc_now() - timedelta(seconds=reenqueue_after_s)
+    with session_scope(engine) as session:
+        candidates = session.execute(
+            select(Job.id, Job.enqueued_at)
+            .where(Job.status == "queued", Job.cancel_requested.is_(False),
+                   (Job.enqueued_at.is_(None)) | (Job.enqueued_at < cutoff))
+            .order_by(Job.created_at).limit(SWEEP_BATCH)).all()
+        if not candidates:
+            return []
+        never = [job_id for job_id, at in candidates if at is None]
+        old = [job_id for job_id, at in candidates if at is not None]
+        if old:
+            queued = session.scalar(select(func.count()).select_from(Job)
+                                    .where(Job.status == "queued")) or 0
+            if queue.pending() >= queued:
+                old = []
+    chosen = never + old
+    if not chosen:
+        return []
+    for job_id in chosen:
+        queue.put(job_id)  # raises while the queue is down: nothing marked, retried next round
+    with session_scope(engine) as session:
+        session.execute(update(Job).where(Job.id.in_(chosen), Job.status == "queued")
+                        .values(enqueued_at=utc_now()))
+        session.execute(update(Job).where(Job.id.in_(chosen), Job.status == "queued",
+                                          Job.message == QUEUE_DOWN_MESSAGE)
+                        .values(message=None))
+    return chosen
 
 
 def cancel_job(engine, job_id: str) -> dict | None:
@@ -69,7 +165,7 @@ def reap_stale_jobs(engine, queue, stale_after_s: float) -> list[str]:
                                    f"{stale_after_s:g} s) on the last of {max_attempts} "
                                    "attempts"}
             else:
-                values = {"status": "queued", "worker_id": None,
+                values = {"status": "queued", "worker_id": None, "enqueued_at": utc_now(),
                           "message": f"re-queued: its worker stopped answering on attempt "
                                      f"{attempts}"}
             changed = session.execute(update(Job).where(
@@ -77,6 +173,35 @@ def reap_stale_jobs(engine, queue, stale_after_s: float) -> list[str]:
                 .values(**values)).rowcount
             if changed and values["status"] == "queued":
                 requeued.append(job_id)
-    for job_id in requeued:
-        queue.put(job_id)
+    enqueue(engine, queue, requeued)
+    return requeued
+
+
+def requeue_jobs_of_worker(engine, queue, worker_id: str, reason: str) -> list[str]:
+    """Re-queue at once the running jobs of ``worker_id``, a worker known to be dead (its
+    process was reaped), or fail those on their last attempt.  Returns the re-queued ids.
+
+    Only for a worker whose death is certain: a live worker's job would run twice.  The
+    updates are conditional on the job still being that worker's running attempt.
+    """
+    requeued: list[str] = []
+    with session_scope(engine) as session:
+        held = session.execute(select(Job.id, Job.attempts, Job.max_attempts).where(
+            Job.status == "running", Job.worker_id == worker_id)).all()
+        for job_id, attempts, max_attempts in held:
+            if attempts >= max_attempts:
+                values = {"status": "failed", "finished_at": utc_now(),
+                          "error": f"its worker died ({reason}) on the last of "
+                                   f"{max_attempts} attempts"}
+            else:
+                values = {"status": "queued", "worker_id": None, "enqueued_at": utc_now(),
+                          "message": f"re-queued: its worker died ({reason}) on attempt "
+                                     f"{attempts}"}
+            changed = session.execute(update(Job).where(
+                Job.id == job_id, Job.status == "running", Job.worker_id == worker_id,
+                Job.attempts == attempts).values(**values)).rowcount
+            if changed and values["status"] == "queued":
+                requeued.append(job_id)
+        repository.remove_worker(session, worker_id)
+    enqueue(engine, queue, requeued)
     return requeued

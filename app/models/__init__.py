@@ -5,6 +5,7 @@ from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
 from app.models.ship import Ship
+from app.models.worker import READINESS_PROBE_ID, ReadinessProbe, Worker
 
 __all__ = [
     "API_KEY_SCOPES",
@@ -13,8 +14,11 @@ __all__ = [
     "Encounter",
     "JOB_STATUSES",
     "Job",
+    "READINESS_PROBE_ID",
+    "ReadinessProbe",
     "Ship",
     "UTCDateTime",
     "new_id",
     "utc_now",
+    "Worker",
 ]

@@ -49,6 +49,9 @@ class Job(Base):
     result: Mapped[JSONObject | None] = mapped_column(JSONDocument, deferred=True)
     request_hash: Mapped[str | None] = mapped_column(String(64), index=True)
     heartbeat_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
+    enqueued_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
+    """When the job's id was last put on the queue; ``None`` when that put failed (the queue
+    was unreachable), so that the next sweep puts it at once."""
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utc_now, index=True)
     started_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
     finished_at: Mapped[datetime | None] = mapped_column(UTCDateTime)

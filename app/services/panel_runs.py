@@ -14,7 +14,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from sqlalchemy import update
 
 from app.db import repository
 from app.db.engine import session_scope
@@ -126,11 +125,9 @@ def submit_panel_run(engine, queue, request, api_key_id: str | None,
     payload = {"problem": resolved.problem, "request": resolved.model_dump(mode="json"),
                "canonical": canonical}
     job = submit_job(engine, queue, JOB_KIND, payload, api_key_id=api_key_id,
-                     max_attempts=max_attempts, request_hash=key)
-    result_ref = f"/v1/panel-runs/{job['id']}"
-    with session_scope(engine) as session:
-        session.execute(update(Job).where(Job.id == job["id"]).values(result_ref=result_ref))
-    return {**job, "result_ref": result_ref}, False
+                     max_attempts=max_attempts, request_hash=key,
+                     result_ref="/v1/panel-runs/{id}")
+    return job, False
 
 
 def _comparison(panel: dict, slender: dict) -> list[dict]:

@@ -5,13 +5,11 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
-from sqlalchemy import update
 from sqlalchemy.orm import Session, undefer
 from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import Principal, get_session, require_scope
 from app.api.responses import json_response
-from app.db.engine import session_scope
 from app.jobs import batch_tasks  # noqa: F401 - registers the batch task
 from app.jobs.queue import get_queue
 from app.jobs.service import job_out, submit_job
@@ -151,11 +149,8 @@ def _submit(request: Request, body: bytes, media: str, charset: str | None,
     state, settings = request.app.state, request.app.state.settings
     queue = getattr(state, "queue", None) or get_queue(settings)
     job = submit_job(state.engine, queue, "batch", batch.payload(), api_key_id=principal.key_id,
-                     max_attempts=settings.job_max_attempts)
-    result_ref = f"/v1/batches/{job['id']}"
-    with session_scope(state.engine) as session:
-        session.execute(update(Job).where(Job.id == job["id"]).values(result_ref=result_ref))
-    return {**job, "result_ref": result_ref, "cases": batch.total,
+                     max_attempts=settings.job_max_attempts, result_ref="/v1/batches/{id}")
+    return {**job, "cases": batch.total,
             "valid_cases": len(batch.cases), "invalid_rows": batch.invalid_rows}
 
 

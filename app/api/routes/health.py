@@ -1,12 +1,33 @@
-"""Liveness and readiness probes (open, no key needed)."""
+"""Liveness and readiness probes (open, no key needed).
+
+``/readyz`` is ready when the database takes a write (the one-row ``readiness_probe`` table is
+updated and committed -- a full disk, a read-only database or a lost connection fail it, which
+``SELECT 1`` would not show), the embedded database's file system has room
+(``MIN_FREE_DISK_BYTES``), the job queue answers, and at least ``ready_min_workers`` job workers
+have beaten within ``UKC_JOB_STALE_S`` (``ukc serve`` requires one when it runs workers).
+Otherwise 503 with ``Retry-After`` and the failing checks named.
+"""
+
+import os
+from datetime import timedelta
+from pathlib import Path
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 from sqlalchemy import text
 
 from app import __version__
+from app.api.errors import RETRY_AFTER_S
+from app.db import repository
+from app.db.engine import SQLITE_BUSY_TIMEOUT_S, session_scope
+from app.models import utc_now
 
 router = APIRouter(tags=["health"])
+
+MIN_FREE_DISK_BYTES = 1 << 20
+"""The embedded (SQLite) database is not ready with less free space than this on its disk."""
+READINESS_BUSY_TIMEOUT_MS = 2000
+"""How long the readiness write waits for SQLite's write lock (not the 30 s of requests)."""
 
 
 @router.get("/healthz", summary="The process is up")
@@ -14,21 +35,58 @@ def healthz() -> dict:
     return {"status": "ok", "version": __version__}
 
 
-@router.get("/readyz", summary="The database and the job queue answer",
-            responses={503: {"description": "The database or the queue is unreachable."}})
-def readyz(request: Request):
-    checks = {}
+def _check(checks: dict, name: str, probe) -> None:
     try:
-        with request.app.state.engine.connect() as connection:
-            connection.execute(text("SELECT 1"))
-        checks["database"] = "ok"
+        checks[name] = probe() or "ok"
     except Exception as exc:  # noqa: BLE001 - any failure means "not ready"
-        checks["database"] = type(exc).__name__
-    try:
-        request.app.state.queue.ping()
-        checks["queue"] = "ok"
-    except Exception as exc:  # noqa: BLE001
-        checks["queue"] = type(exc).__name__
+        checks[name] = type(exc).__name__
+
+
+def _database_write(engine, stale_s: float) -> int:
+    """Write the readiness row and count the live workers; the count."""
+    sqlite = engine.dialect.name == "sqlite"
+    with session_scope(engine) as session:
+        if sqlite:
+            session.execute(text(f"PRAGMA busy_timeout = {READINESS_BUSY_TIMEOUT_MS}"))
+        try:
+            repository.touch_readiness_probe(session)
+            return repository.count_live_workers(session, utc_now() - timedelta(seconds=stale_s))
+        finally:
+            if sqlite:
+                session.execute(text(f"PRAGMA busy_timeout = {int(SQLITE_BUSY_TIMEOUT_S * 1000)}"))
+
+
+def _disk(engine) -> str | None:
+    """``None`` (ok) or what is wrong with the embedded database's disk."""
+    if engine.dialect.name != "sqlite" or not engine.url.database or \
+            engine.url.database == ":memory:":
+        return None
+    stat = os.statvfs(Path(engine.url.database).resolve().parent)
+    free = stat.f_bavail * stat.f_frsize
+    return None if free >= MIN_FREE_DISK_BYTES else f"full ({free} bytes free)"
+
+
+@router.get("/readyz", summary="The database takes writes, the job queue and a worker answer",
+            responses={503: {"description": "The database, its disk, the queue or the workers "
+                                            "are unavailable (`Retry-After` set)."}})
+def readyz(request: Request):
+    state = request.app.state
+    settings = state.settings
+    checks: dict[str, str] = {}
+    live: list[int] = []
+    _check(checks, "database",
+           lambda: live.append(_database_write(state.engine, settings.job_stale_s)))
+    _check(checks, "disk", lambda: _disk(state.engine))
+    _check(checks, "queue", state.queue.ping)
+    required = settings.ready_min_workers or 0
+    if live:
+        checks["workers"] = "ok" if live[0] >= required else \
+            f"{live[0]} live, {required} required"
+    else:
+        checks["workers"] = "unknown (database unavailable)"
     ready = all(value == "ok" for value in checks.values())
-    body = {"status": "ready" if ready else "unavailable", **checks}
-    return body if ready else JSONResponse(body, status_code=503)
+    body = {"status": "ready" if ready else "unavailable", **checks, "live_workers":
+            live[0] if live else None}
+    if ready:
+        return body
+    return JSONResponse(body, status_code=503, headers={"Retry-After": str(RETRY_AFTER_S)})
