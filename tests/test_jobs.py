@@ -20,7 +20,7 @@ from app.core.config import Settings
 from app.db.engine import get_engine, session_scope
 from app.db.migrate import upgrade_database
 from app.jobs.queue import get_queue
-from app.jobs.service import cancel_job, submit_job
+from app.jobs.service import cancel_job, enqueue_lost_jobs, submit_job
 from app.jobs.worker import run_worker
 from app.models import Job
 
@@ -214,3 +214,76 @@ def _running(pid: int) -> bool:
             return handle.read().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+
+# --- delivery: the job table is the truth, whatever happened to the queue ----------------------
+
+class DownQueue:
+    """A queue that cannot be reached."""
+
+    def put(self, job_id: str) -> None:
+        raise ConnectionError("the queue is down")
+
+    def pending(self) -> int:
+        raise ConnectionError("the queue is down")
+
+
+def test_a_job_submitted_while_the_queue_is_down_is_stored_and_enqueued_later(settings):
+    engine, queue = get_engine(settings), get_queue(settings)
+    out = submit_job(engine, DownQueue(), "probe", {"seconds": 0.0})
+    assert out["status"] == "queued" and "unreachable" in out["message"]
+    stored = job(settings, out["id"])
+    assert stored.status == "queued" and stored.enqueued_at is None
+    with pytest.raises(ConnectionError):
+        enqueue_lost_jobs(engine, DownQueue(), reenqueue_after_s=3600)
+    assert enqueue_lost_jobs(engine, queue, reenqueue_after_s=3600) == [out["id"]]
+    assert queue.take() == out["id"]
+    assert job(settings, out["id"]).enqueued_at is not None
+    assert job(settings, out["id"]).message is None
+    assert enqueue_lost_jobs(engine, queue, reenqueue_after_s=3600) == []
+
+
+def test_the_sweep_refills_a_queue_that_lost_its_messages_and_leaves_a_full_one_alone(settings):
+    engine, queue = get_engine(settings), get_queue(settings)
+    ids = [submit(settings, {"seconds": 0.0}) for _ in range(3)]
+    assert enqueue_lost_jobs(engine, queue, reenqueue_after_s=0) == []  # each has its message
+    assert queue.pending() == 3
+    queue.huey.flush()  # the queue forgets everything (a Redis restarted empty)
+    assert enqueue_lost_jobs(engine, queue, reenqueue_after_s=3600) == []  # too recent to tell
+    assert sorted(enqueue_lost_jobs(engine, queue, reenqueue_after_s=0)) == sorted(ids)
+    assert queue.pending() == 3
+    assert enqueue_lost_jobs(engine, queue, reenqueue_after_s=0) == []
+
+
+def test_the_jobs_of_a_dead_worker_are_requeued_at_once(settings):
+    from app.jobs.runner import claim
+    from app.jobs.service import requeue_jobs_of_worker
+
+    engine, queue = get_engine(settings), get_queue(settings)
+    mine, last, other = (submit(settings, {"seconds": 0.0}, max_attempts=m) for m in (3, 1, 3))
+    for job_id, worker in ((mine, "dead"), (last, "dead"), (other, "alive")):
+        queue.take()
+        assert claim(engine, job_id, worker) is not None
+    assert requeue_jobs_of_worker(engine, queue, "dead", "signal 9") == [mine]
+    assert job(settings, mine).status == "queued" and "signal 9" in job(settings, mine).message
+    assert job(settings, last).status == "failed"  # its only attempt
+    assert job(settings, other).status == "running"  # another worker's: untouched
+    assert queue.take() == mine
+
+
+def test_readyz_wants_a_live_worker_when_asked_to(settings):
+    from fastapi.testclient import TestClient
+
+    from app.db import repository
+    from app.main import create_app
+
+    client = TestClient(create_app(settings.model_copy(update={"rate_limit_per_minute": 0,
+                                                               "ready_min_workers": 1})))
+    response = client.get("/readyz")
+    assert response.status_code == 503 and response.headers["Retry-After"]
+    assert response.json()["workers"] == "0 live, 1 required"
+    assert response.json()["database"] == "ok"  # it wrote its probe row
+    with session_scope(get_engine(settings)) as session:
+        repository.beat_worker(session, "worker-1", "here", 1)
+    assert client.get("/readyz").json() == {"status": "ready", "database": "ok", "disk": "ok",
+                                            "queue": "ok", "workers": "ok", "live_workers": 1}
