@@ -108,8 +108,11 @@ class WorkerSupervisor:
     def _spawn(self, slot: Slot) -> None:
         slot.worker_id = (f"{socket.gethostname()}:{os.getpid()}:w{slot.index}:"
                           f"{uuid.uuid4().hex[:6]}")
+        # A process group of its own: a terminal's Ctrl-C reaches `ukc serve` alone, which then
+        # stops its children itself (stop), rather than the children dying first and being
+        # "replaced" while the API shuts down.
         slot.process = subprocess.Popen(worker_command(os.getpid(), slot.worker_id),
-                                        env=worker_environment())
+                                        env=worker_environment(), process_group=0)
         slot.started, slot.restart_at = time.monotonic(), None
         log.info("worker started", worker_id=slot.worker_id, pid=slot.process.pid,
                  slot=slot.index)
