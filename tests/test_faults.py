@@ -167,25 +167,27 @@ def started(serve: Serve) -> Serve:
 # --- 1. queued jobs are never lost -------------------------------------------------------------
 
 def test_jobs_queued_when_the_queue_lost_its_messages_all_run_once(stack, tmp_path):
-    """Jobs queued while no worker runs; the queue then loses every message (Redis killed and
-    restarted empty; the SQLite queue's rows deleted).  Workers started afterwards run all of
-    them, each once."""
+    """Five jobs queued behind a running one when the queue loses every message (Redis
+    killed and restarted empty under the connected worker; the SQLite queue's rows deleted).
+    The worker runs all six, each once: the queued ones are re-enqueued from the job table."""
     settings = stack.settings()
-    ids = submit_probes(settings, 5)
-    assert get_queue(settings).pending() == 5
-    stack.queue_lost()
-    assert get_queue(settings).pending() == 0
-    serve = started(Serve(stack.env(UKC_WORKERS="2"), tmp_path / "serve.log"))
+    serve = started(Serve(stack.env(UKC_WORKERS="1"), tmp_path / "serve.log"))
     try:
-        t0 = time.monotonic()
+        [busy] = submit_probes(settings, 1, seconds=2.0)
+        wait_for(lambda: jobs(settings, [busy])[0].status == "running", what="a job running")
+        ids = [busy, *submit_probes(settings, 5)]
+        stack.queue_lost()
+        lost = time.monotonic()
+        assert get_queue(settings).pending() == 0
         wait_for(lambda: all_done(settings, ids), what="every job done")
-        print(f"\n[{stack.name}] queue lost: {len(ids)} jobs done "
-              f"{time.monotonic() - t0:.1f} s after the workers started")
+        print(f"\n[{stack.name}] queue lost with 5 jobs queued: all done "
+              f"{time.monotonic() - lost:.1f} s later")
+        assert "re-enqueued lost jobs" in serve.log()
     finally:
         serve.stop()
     finished = jobs(settings, ids)
     assert [j.attempts for j in finished] == [1] * len(ids)  # nothing run twice
-    assert all(j.enqueued_at is not None for j in finished)
+    assert all(j.result["attempt"] == 1 for j in finished)
 
 
 def test_submissions_while_the_queue_is_down_are_stored_and_run_once(stack, tmp_path):
