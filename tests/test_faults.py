@@ -246,7 +246,7 @@ def test_a_worker_killed_mid_job_is_replaced_and_its_job_done_once(stack, tmp_pa
                 restarted = time.monotonic() - killed
             if live and status == 200:
                 break
-            time.sleep(0.1)
+            time.sleep(0.25)
         replaced = time.monotonic() - killed
         wait_for(lambda: all_done(settings, [job_id]), what="the job done")
         done_after = time.monotonic() - killed

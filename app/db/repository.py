@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from datetime import datetime
 from typing import Any, TypeVar
 
-from sqlalchemy import ColumnElement, Select, delete, func, or_, select, update
+from sqlalchemy import ColumnElement, Select, delete, func, or_, select, text, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session, defer
 
@@ -311,3 +311,19 @@ def touch_readiness_probe(session: Session) -> None:
     if not written:
         session.add(ReadinessProbe(id=READINESS_PROBE_ID, checked_at=now))
         session.flush()
+
+
+def readiness_write(session: Session, workers_seen_since: datetime, lock_wait_ms: int,
+                    restore_lock_wait_ms: int) -> int:
+    """``/readyz``'s database check: write the readiness row (the caller commits) and count the
+    workers seen since ``workers_seen_since``.  On SQLite the write waits at most
+    ``lock_wait_ms`` for the write lock (then ``restore_lock_wait_ms`` is set back)."""
+    sqlite = session.get_bind().dialect.name == "sqlite"
+    if sqlite:
+        session.execute(text(f"PRAGMA busy_timeout = {int(lock_wait_ms)}"))
+    try:
+        touch_readiness_probe(session)
+        return count_live_workers(session, workers_seen_since)
+    finally:
+        if sqlite:
+            session.execute(text(f"PRAGMA busy_timeout = {int(restore_lock_wait_ms)}"))

@@ -14,7 +14,6 @@ from pathlib import Path
 
 from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
-from sqlalchemy import text
 
 from app import __version__
 from app.api.errors import RETRY_AFTER_S
@@ -44,16 +43,10 @@ def _check(checks: dict, name: str, probe) -> None:
 
 def _database_write(engine, stale_s: float) -> int:
     """Write the readiness row and count the live workers; the count."""
-    sqlite = engine.dialect.name == "sqlite"
     with session_scope(engine) as session:
-        if sqlite:
-            session.execute(text(f"PRAGMA busy_timeout = {READINESS_BUSY_TIMEOUT_MS}"))
-        try:
-            repository.touch_readiness_probe(session)
-            return repository.count_live_workers(session, utc_now() - timedelta(seconds=stale_s))
-        finally:
-            if sqlite:
-                session.execute(text(f"PRAGMA busy_timeout = {int(SQLITE_BUSY_TIMEOUT_S * 1000)}"))
+        return repository.readiness_write(session, utc_now() - timedelta(seconds=stale_s),
+                                          lock_wait_ms=READINESS_BUSY_TIMEOUT_MS,
+                                          restore_lock_wait_ms=int(SQLITE_BUSY_TIMEOUT_S * 1000))
 
 
 def _disk(engine) -> str | None:
