@@ -16,7 +16,7 @@ from fastapi import APIRouter, Request
 from fastapi.responses import JSONResponse
 
 from app import __version__
-from app.api.errors import RETRY_AFTER_S
+from app.api.errors import RETRY_AFTER_S, outage_of
 from app.db import repository
 from app.db.engine import SQLITE_BUSY_TIMEOUT_S, session_scope
 from app.models import utc_now
@@ -38,7 +38,8 @@ def _check(checks: dict, name: str, probe) -> None:
     try:
         checks[name] = probe() or "ok"
     except Exception as exc:  # noqa: BLE001 - any failure means "not ready"
-        checks[name] = type(exc).__name__
+        outage = outage_of(exc)
+        checks[name] = type(exc).__name__ + (f": {outage.reason}" if outage else "")
 
 
 def _database_write(engine, stale_s: float) -> int:
