@@ -5,6 +5,7 @@ from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
 from app.models.ship import Ship
+from app.models.ukc_check import UkcCheck
 from app.models.worker import READINESS_PROBE_ID, ReadinessProbe, Worker
 
 __all__ = [
@@ -17,6 +18,7 @@ __all__ = [
     "READINESS_PROBE_ID",
     "ReadinessProbe",
     "Ship",
+    "UkcCheck",
     "UTCDateTime",
     "new_id",
     "utc_now",

@@ -7,8 +7,8 @@ their own; ``/readyz`` has a one-row table to prove that writes work.
 - ``workers``: one row per live worker process, refreshed every heartbeat.
 - ``readiness_probe``: one row (``id = 1``), updated by every ``/readyz``.
 
-Revision ID: 0004
-Revises: 0003
+Revision ID: 0005
+Revises: 0004
 Create Date: 2026-12-21
 """
 
@@ -17,8 +17,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0004"
-down_revision = "0003"
+revision = "0005"
+down_revision = "0004"
 branch_labels = None
 depends_on = None
 
