@@ -177,7 +177,9 @@ def _serve_jobs(settings, engine, queue, worker_id, stop, parent_pid, max_jobs, 
         idle = 0.05
         try:
             status = run_job(engine, job_id, worker_id, settings.job_heartbeat_s)
-        except Exception as exc:  # noqa: BLE001 - the database is down: the job stays queued
+        except Exception as exc:  # noqa: BLE001 - the database is down: a failed claim leaves
+            # the job queued (the sweep re-enqueues it), a failure after it leaves the job
+            # running until the reaper finds its heartbeat stale
             log.warning("could not run the job", job_id=job_id,
                         error=f"{type(exc).__name__}: {exc}")
             stop.wait(1.0)
