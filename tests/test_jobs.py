@@ -287,3 +287,39 @@ def test_readyz_wants_a_live_worker_when_asked_to(settings):
         repository.beat_worker(session, "worker-1", "here", 1)
     assert client.get("/readyz").json() == {"status": "ready", "database": "ok", "disk": "ok",
                                             "queue": "ok", "workers": "ok", "live_workers": 1}
+
+
+def test_the_supervisor_backs_off_a_worker_that_keeps_dying(settings, monkeypatch):
+    from app.jobs import supervisor as supervision
+
+    class Dead:
+        pid, returncode = 4242, 1
+
+        def poll(self):
+            return 1
+
+    clock = [1000.0]
+    monkeypatch.setattr(supervision.time, "monotonic", lambda: clock[0])
+    boss = supervision.WorkerSupervisor(settings.model_copy(
+        update={"worker_restart_max_s": 4.0}), 1)
+    spawned = []
+
+    def spawn(slot):
+        spawned.append(clock[0])
+        slot.worker_id, slot.process, slot.started, slot.restart_at = \
+            f"w{len(spawned)}", Dead(), clock[0], None
+
+    monkeypatch.setattr(boss, "_spawn", spawn)
+    spawn(boss.slots[0])
+    delays = []
+    for _ in range(5):
+        boss._check(boss.slots[0])  # finds it dead: schedules the restart
+        slot = boss.slots[0]
+        delays.append(slot.restart_at - clock[0])
+        clock[0] = slot.restart_at
+        boss._check(slot)  # restarts it
+    assert delays == [0.5, 1.0, 2.0, 4.0, 4.0]
+    assert len(spawned) == 6 and boss.restarts == 5
+    clock[0] += supervision.HEALTHY_AFTER_S  # a child that lived long starts the back-off anew
+    boss._check(boss.slots[0])
+    assert boss.slots[0].restart_at - clock[0] == 0.5
