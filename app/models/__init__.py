@@ -6,6 +6,7 @@ from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
 from app.models.ship import Ship
 from app.models.ukc_check import UkcCheck
+from app.models.worker import READINESS_PROBE_ID, ReadinessProbe, Worker
 
 __all__ = [
     "API_KEY_SCOPES",
@@ -14,9 +15,12 @@ __all__ = [
     "Encounter",
     "JOB_STATUSES",
     "Job",
+    "READINESS_PROBE_ID",
+    "ReadinessProbe",
     "Ship",
     "UkcCheck",
     "UTCDateTime",
     "new_id",
     "utc_now",
+    "Worker",
 ]
