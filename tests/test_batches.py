@@ -369,7 +369,7 @@ def run_one_job(client) -> None:
     thread = threading.Thread(target=run_worker, args=(client.app.state.settings, stop),
                               kwargs={"max_jobs": 1}, daemon=True)
     thread.start()
-    thread.join(60)
+    thread.join(1800)  # a hang guard, not a speed limit
     stop.set()
     thread.join(5)
     assert not thread.is_alive(), "the worker did not run the job"

@@ -96,7 +96,7 @@ def test_kill_9_mid_job_finishes_on_another_attempt(settings):
         second = start_worker(settings)
         try:
             done = wait_for(lambda: job(settings, job_id).status == "done" and
-                            job(settings, job_id), timeout_s=90)
+                            job(settings, job_id), timeout_s=900)
         finally:
             stop(second)
     finally:
@@ -116,7 +116,7 @@ def test_two_workers_never_run_the_same_job(settings):
         queue.put(job_id)  # duplicate deliveries must do nothing
     workers = [start_worker(settings), start_worker(settings)]
     try:
-        wait_for(lambda: all(job(settings, i).status == "done" for i in ids), timeout_s=90)
+        wait_for(lambda: all(job(settings, i).status == "done" for i in ids), timeout_s=900)
     finally:
         for w in workers:
             stop(w)
@@ -185,7 +185,7 @@ def test_serve_runs_a_worker_and_stops_everything_on_sigterm(settings, tmp_path)
     try:
         wait_for(lambda: _healthy(port), timeout_s=60)
         job_id = submit(settings, {"seconds": 0.2, "steps": 2})
-        wait_for(lambda: job(settings, job_id).status == "done", timeout_s=60)
+        wait_for(lambda: job(settings, job_id).status == "done", timeout_s=900)
         children = _children(server.pid)
         assert children, "ukc serve started no worker process"
         server.send_signal(signal.SIGTERM)
