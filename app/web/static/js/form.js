@@ -9,7 +9,7 @@ const SAMPLE_HULL = "gourlay_containership";
 
 let catalogue = { hulls: [], ships: [] };
 
-function number(input) {
+export function number(input) {
   // Empty stays null, so that the API names the missing value itself.
   const text = input.value.trim();
   if (text === "") return null;
@@ -167,22 +167,26 @@ export function squatRequests(encounter) {
   return [encounter.ship, other].map((ship) => ({ ship, water: encounter.water }));
 }
 
-export function clearErrors(form) {
+export function clearErrors(form, generalNode = byId("form-error")) {
   for (const node of form.querySelectorAll(".field-error")) node.remove();
   for (const node of form.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
-  byId("form-error").textContent = "";
+  generalNode.textContent = "";
 }
 
 function visible(node) {
   return node.offsetParent !== null || node.getClientRects().length > 0;
 }
 
-/** The visible input whose data-field is `field` or, failing that, its nearest parent path. */
+/**
+ * The visible input whose data-field (or one of the paths in its data-also) is `field` or,
+ * failing that, its nearest parent path.
+ */
 function inputFor(form, field) {
   let path = field;
   while (path) {
     const match = [...form.querySelectorAll("[data-field]")].find(
-      (node) => node.dataset.field === path && visible(node));
+      (node) => (node.dataset.field === path
+                 || (node.dataset.also || "").split(" ").includes(path)) && visible(node));
     if (match) return match;
     const cut = Math.max(path.lastIndexOf("."), path.lastIndexOf("["));
     path = cut > 0 ? path.slice(0, cut) : "";
@@ -194,8 +198,8 @@ function inputFor(form, field) {
  * Show the API's refusal (detail: [{field, reason}]) next to the fields; what names no input
  * goes above the button.  Returns the first input marked, if any.
  */
-export function showErrors(form, detail) {
-  clearErrors(form);
+export function showErrors(form, detail, generalNode = byId("form-error")) {
+  clearErrors(form, generalNode);
   const general = [];
   let first = null;
   for (const item of detail) {
@@ -209,9 +213,10 @@ export function showErrors(form, detail) {
                                  dataset: { errorFor: input.dataset.field } }, item.reason);
     const label = input.closest("label");
     if (label) label.append(message);
+    else if (input.matches("fieldset, .row")) input.append(message); // a group's own message
     else input.after(message);
     first ??= input;
   }
-  byId("form-error").textContent = general.join("\n");
+  generalNode.textContent = general.join("\n");
   return first;
 }

@@ -1,5 +1,6 @@
-// The dashboard: asks for the API key first (nothing is shown without one), then the
-// encounter form and its drawn answer, the stored encounters and batches, the jobs.
+// The dashboard: asks for the API key first (nothing is shown without one), then the UKC
+// check (the first screen), the transit's tidal window, the encounter form and its drawn
+// answer, the stored encounters and batches, the jobs.
 
 import { api, ApiError, forgetKey, onUnauthorized, storedKey, storeKey } from "./api.js";
 import { drawCharts } from "./charts.js";
@@ -13,10 +14,17 @@ import {
   renderEmpirical, renderPeaks, renderPending, renderSummary, renderWarnings,
 } from "./result.js";
 import { loadBatches, loadEncounters, onOpenEncounter } from "./stored.js";
+import { runTransit, wireTransitForm } from "./transit.js";
+import { fillUkcForm, setUkcHulls, ukcRequest, wireUkcForm } from "./ukcform.js";
+import {
+  drawSpeedChart, renderAllowanceBar, renderDefaults, renderPoints, renderSpeedTable,
+  renderUkcWarnings, renderVerdict,
+} from "./ukcresult.js";
 
 const $ = (id) => document.getElementById(id);
 
-const state = { answer: null, axis: "time", started: false, run: 0 };
+const state = { answer: null, axis: "time", started: false, run: 0, ukcRun: 0 };
+const NARROW = "(max-width: 1100px)";
 
 function showKeyPrompt(message = "") {
   stopJobs();
@@ -66,10 +74,11 @@ async function start() {
     return;
   }
   setCatalogue(hulls.hulls, ships.items);
+  setUkcHulls(hulls.hulls);
   showApp();
   if (!state.started) {
     state.started = true;
-    selectTab("encounter");
+    selectTab("ukc");
   }
 }
 
@@ -154,6 +163,65 @@ async function runEncounter(event) {
   }
 }
 
+/** Refused input: the API's reasons next to the fields (or above the button), or why not. */
+function showRefusal(exc, form, errorNode) {
+  if (exc.status === 422) {
+    const first = showErrors(form, exc.detail, errorNode);
+    if (first && typeof first.focus === "function") first.focus();
+  } else if (exc.status === 403) {
+    errorNode.textContent = "This key may not compute (it needs the compute scope).";
+  } else if (exc.status !== 401) {
+    errorNode.textContent = exc.message;
+  }
+}
+
+/** POST /v1/ukc-checks with the form's body; the verdict, bar, speed curve and tables. */
+async function runUkc(event) {
+  event.preventDefault();
+  const form = $("ukc-form");
+  const button = $("ukc-run");
+  const errorNode = $("ukc-form-error");
+  const run = ++state.ukcRun;
+  clearErrors(form, errorNode);
+  const body = ukcRequest();
+  button.disabled = true;
+  button.textContent = "Checking…";
+  $("ukc-results").setAttribute("aria-busy", "true");
+  try {
+    const answer = await api("v1/ukc-checks", { method: "POST", body });
+    if (run !== state.ukcRun) return;
+    $("ukc-result").classList.remove("stale");
+    $("ukc-stale-note").hidden = true;
+    $("ukc-placeholder").hidden = true;
+    $("ukc-result").hidden = false;
+    renderVerdict($("ukc-verdict-card"), answer);
+    renderAllowanceBar($("ukc-bar"), answer);
+    drawSpeedChart($("ukc-speed-chart"), answer);
+    renderSpeedTable($("ukc-speed-table"), answer);
+    renderPoints($("ukc-points"), answer);
+    renderUkcWarnings($("ukc-warnings"), answer.warnings);
+    renderDefaults($("ukc-defaults"), answer.defaults_used);
+    Object.assign($("ukc-result").dataset, { run: String(run), checkId: answer.id || "",
+                                             request: JSON.stringify(body) });
+    if (window.matchMedia(NARROW).matches) {
+      $("ukc-results").scrollIntoView({ block: "start" });
+    }
+  } catch (exc) {
+    if (!(exc instanceof ApiError)) throw exc;
+    if (!$("ukc-result").hidden) {
+      $("ukc-result").classList.add("stale");
+      $("ukc-stale-note").hidden = false;
+    }
+    showRefusal(exc, form, errorNode);
+  } finally {
+    if (run === state.ukcRun) {
+      button.disabled = false;
+      button.textContent = "Check UKC";
+      $("ukc-results").removeAttribute("aria-busy");
+    }
+  }
+}
+
 function setAxis(axis) {
   state.axis = axis;
   for (const button of document.querySelectorAll("[data-axis]")) {
@@ -167,6 +235,14 @@ function wire() {
   showChannel();
   $("water-channel-kind").addEventListener("change", showChannel);
   $("encounter-form").addEventListener("submit", runEncounter);
+  wireUkcForm();
+  $("ukc-form").addEventListener("submit", runUkc);
+  $("ukc-sample").addEventListener("click", () => {
+    clearErrors($("ukc-form"), $("ukc-form-error"));
+    fillUkcForm();
+  });
+  wireTransitForm();
+  $("transit-form").addEventListener("submit", (event) => runTransit(event, showRefusal));
   $("key-form").addEventListener("submit", (event) => {
     event.preventDefault();
     const key = $("api-key").value.trim();
