@@ -53,8 +53,10 @@ CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic
                   "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage")
 API_KEY = "dashboard-test-key"
 READ_KEY = "dashboard-read-key"
-MODULE_BUDGET_S = 300.0
-"""The browser tests of this module are stopped (server and browser killed) after this long."""
+MODULE_BUDGET_S = 1800.0
+"""A hang guard, not a speed limit: the browser tests of a module are stopped (server and
+browser killed) when they are still running after this long (a loaded 2-core machine may take
+minutes; nothing here asserts on wall-clock time)."""
 
 SAMPLE_SHIP = {"hull": {"library": "gourlay_containership"}, "speed_kn": 15.0}
 SAMPLE = {"ship": {"name": "Ship A", **SAMPLE_SHIP}, "other": {"name": "Ship B", **SAMPLE_SHIP},
@@ -380,8 +382,10 @@ def set_value(driver, element_id: str, value) -> None:
 
 
 def fill_sample(driver) -> None:
-    """The paper's sample, typed into the form (whatever its defaults)."""
+    """The paper's sample, typed into the encounter form (whatever its defaults)."""
     from selenium.webdriver.support.ui import Select
+
+    by_css(driver, '.tab[data-tab="encounter"]')[0].click()  # the UKC check is shown first
 
     for role, name in (("ship", "Ship A"), ("other", "Ship B")):
         Select(by_css(driver, f"#{role}-source")[0]).select_by_value("library")

@@ -244,6 +244,15 @@ function utcDate(ts) {
   return uPlot.tzDate(new Date(ts * 1000), "Etc/UTC");
 }
 
+/** Tick labels of the departure axis: "HH:MM" in UTC, the date under midnight. */
+function utcTicks(u, splits) {
+  return splits.map((ts) => {
+    const iso = new Date(ts * 1000).toISOString();
+    const time = iso.slice(11, 16);
+    return time === "00:00" ? `${time}\n${iso.slice(5, 10)}` : time;
+  });
+}
+
 function renderSummary(node, answer) {
   clear(node);
   const window_ = answer.window;
@@ -312,6 +321,8 @@ function windowMarks(u, window_) {
   const ratio = window.devicePixelRatio || 1;
   const { left, top, width, height } = u.bbox;
   ctx.save();
+  ctx.textAlign = "left";
+  ctx.textBaseline = "alphabetic";
   ctx.fillStyle = "rgba(26, 127, 55, 0.12)";
   for (const interval of window_.open) {
     const x0 = u.valToPos(Date.parse(interval.from) / 1000, "x", true);
@@ -367,7 +378,7 @@ function drawWindowChart(holder, window_) {
       const pad = 0.1 * (hi - lo || 1);
       return [lo - pad, hi + pad];
     } } },
-    axes: [{ label: "departure (UTC)", labelSize: 20, size: 40 },
+    axes: [{ label: "departure (UTC)", labelSize: 20, size: 40, values: utcTicks },
            { label: "margin (m)", labelSize: 18, size: 50 }],
     series: [{ label: "departure" }, { label: "margin (m)", stroke: "#1f6fb2", width: 1.5,
                                        points: { show: false } }],
@@ -385,6 +396,8 @@ function routeMarks(u, required) {
   const y = u.valToPos(required, "y", true);
   if (y < top || y > top + height) return;
   ctx.save();
+  ctx.textAlign = "left";
+  ctx.textBaseline = "alphabetic";
   ctx.strokeStyle = NO_GO;
   ctx.fillStyle = NO_GO;
   ctx.lineWidth = 1.5 * ratio;

@@ -229,6 +229,7 @@ function drawSpeedMarks(u, answer) {
   const ratio = window.devicePixelRatio || 1;
   const { left, top, width, height } = u.bbox;
   ctx.save();
+  ctx.textBaseline = "alphabetic";
   ctx.font = `${11 * ratio}px system-ui, sans-serif`;
   const required = answer.required_net_ukc_m;
   const y = u.valToPos(required, "y", true);
@@ -256,10 +257,10 @@ function drawSpeedMarks(u, answer) {
     ctx.lineTo(x, top + height);
     ctx.stroke();
     const label = `max ${fixed(best, 1)} kn`;
-    const textWidth = ctx.measureText(label).width;
     ctx.textAlign = "left";
-    const tx = x + 5 * ratio + textWidth > left + width ? x - 5 * ratio - textWidth : x + 5 * ratio;
     ctx.font = `bold ${12 * ratio}px system-ui, sans-serif`;
+    const textWidth = ctx.measureText(label).width;
+    const tx = x + 5 * ratio + textWidth > left + width ? x - 5 * ratio - textWidth : x + 5 * ratio;
     ctx.fillText(label, tx, top + 14 * ratio);
   }
   ctx.restore();
@@ -321,18 +322,20 @@ export function drawSpeedChart(holder, answer) {
   speedObserver.observe(holder);
 }
 
-function listCard(node, title, items) {
+function listCard(node, title, items, sentence) {
   clear(node);
   node.hidden = !items.length;
   if (!items.length) return;
-  node.append(el("h2", {}, title), el("ul", {}, items.map((text) => el(
-    "li", {}, text.charAt(0).toUpperCase() + text.slice(1) + (/[.!?)]$/.test(text) ? "" : ".")))));
+  node.append(el("h2", {}, title), el("ul", {}, items.map((text) => el("li", {}, sentence
+    ? text.charAt(0).toUpperCase() + text.slice(1) + (/[.!?)]$/.test(text) ? "" : ".")
+    : text))));
 }
 
 export function renderUkcWarnings(node, warnings) {
-  listCard(node, "Warnings", warnings || []);
+  listCard(node, "Warnings", warnings || [], true);
 }
 
+/** The defaults the check used, as the API words them (each starts with its field's path). */
 export function renderDefaults(node, defaults) {
-  listCard(node, "Defaults used", defaults || []);
+  listCard(node, "Defaults used", defaults || [], false);
 }
