@@ -200,6 +200,7 @@ def test_the_example_check_shows_the_api_verdict(live, tmp_path, size):
         assert segment.size["width"] > 0
     net = by_css(driver, "#ukc-bar .segment.net")[0]
     assert abs(float(net.get_attribute("data-net")) - point["net_ukc_m"]) < 1e-9
+    assert by_css(driver, "#ukc-bar .bottom-line")[0].text == "bottom"
     line = by_css(driver, "#ukc-bar .policy-line")[0]
     assert abs(float(line.get_attribute("data-required")) - answer["required_net_ukc_m"]) < 1e-9
     last = max(s.location["x"] + s.size["width"] for s in segments)
@@ -342,6 +343,8 @@ def test_the_tidal_window_shows_the_api_latest_departure(live, tmp_path, size):
     assert page_latest == datetime.fromisoformat(window["latest_departure"])
     assert latest.text == page_latest.strftime("%Y-%m-%d %H:%M UTC")
     assert by_css(driver, "#tr-verdict")[0].text == "WINDOW"
+    at_end = page_latest == datetime.fromisoformat(window["departures"][-1]["time"])
+    assert bool(by_css(driver, "#tr-latest-note")) == at_end  # "may stay open later"
     passing = sum(d["verdict"] == "go" for d in window["departures"])
     assert f"{passing} of {len(window['departures'])} departures pass" in by_css(
         driver, "#tr-summary")[0].text

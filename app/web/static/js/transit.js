@@ -258,6 +258,9 @@ function renderSummary(node, answer) {
   const window_ = answer.window;
   const passing = window_ ? window_.departures.filter((d) => d.verdict === "go").length : 0;
   const any = window_ && window_.latest_departure;
+  const last = window_ && window_.departures.length
+    ? window_.departures[window_.departures.length - 1].time : null;
+  const atEnd = Boolean(any && last && Date.parse(last) === Date.parse(window_.latest_departure));
   node.classList.toggle("go", Boolean(any));
   node.classList.toggle("no-go", !any);
   node.append(
@@ -273,6 +276,8 @@ function renderSummary(node, answer) {
       `${passing} of ${window_ ? window_.departures.length : 0} departures pass (every `
       + `${fixed((window_?.step_s || 0) / 60, 0)} min)`,
       any ? `; earliest ${utc(window_.earliest_departure)}.` : "."),
+    atEnd ? el("p", { class: "hint", id: "tr-latest-note" }, "The latest safe departure is "
+      + "the last one tried: the window may stay open later (try a later range).") : null,
     el("p", { class: "muted small-print" }, `${answer.ship_name ? answer.ship_name + ": " : ""}`
       + `${fixed(answer.route_length_m / 1000, 1)} km in ${fixed(answer.passage_s / 60, 0)} min; `
       + `required net UKC ${fixed(answer.required_net_ukc_m, 3)} m — ${answer.policy}.`));

@@ -132,6 +132,14 @@ export function renderAllowanceBar(node, answer) {
                            dataset: { required: String(required) } });
   line.style.left = `${((100 * (taken + required)) / total).toFixed(2)}%`;
   bar.append(line);
+  // The bottom (the gross clearance from the keel): inside the allowances when they overrun it.
+  const gross = Math.max(taken + net, 0);
+  const bottom = el("div", { class: `bottom-line${net < 0 ? " overrun" : ""}${
+    gross < 0.5 * total ? " label-right" : ""}`,
+                             title: `the bottom: gross clearance ${fixed(taken + net, 3)} m` },
+                    el("span", {}, net < 0 ? `bottom (short ${fixed(-net, 2)} m)` : "bottom"));
+  bottom.style.left = `${((100 * gross) / total).toFixed(2)}%`;
+  bar.append(bottom);
 
   const legend = el("tbody");
   for (const [term, value] of terms) {
@@ -149,14 +157,15 @@ export function renderAllowanceBar(node, answer) {
     el("th", { scope: "row" }, el("span", { class: `swatch net ${net >= required ? "go" : "no-go"}` }),
        "net UKC"),
     el("td", { class: "num" }, fixed(net, 3)),
-    el("td", { class: "about" }, `left under the keel; the policy asks `
-       + `${fixed(required, 3)} m (dashed line)`)));
+    el("td", { class: "about" }, (net >= 0 ? "left under the keel"
+      : `the allowances reach ${fixed(-net, 3)} m below the bottom`)
+      + `; the policy asks ${fixed(required, 3)} m (dashed line)`)));
   node.append(
     el("p", { class: "muted small-print" }, `At the ${POINT_WORDS[point.name]}: keel `
        + `${fixed(point.static_keel_depth_m, 2)} m below the water, gross clearance `
        + `${fixed(taken + net, 3)} m, left to right from the keel to the bottom.`),
     bar,
-    el("div", { class: "stack-scale" }, el("span", {}, "keel"), el("span", {}, "bottom")),
+    el("div", { class: "stack-scale" }, el("span", {}, "keel")),
     el("div", { class: "table-wrap" }, el("table", { class: "legend" },
       el("thead", {}, el("tr", {}, el("th", { scope: "col" }, "term"),
                          el("th", { scope: "col", class: "num" }, "m"),
