@@ -198,6 +198,11 @@ def test_the_example_check_shows_the_api_verdict(live, tmp_path, size):
         assert abs(float(segment.get_attribute("data-value")) - drawn[term]) < 1e-9
         assert segment.get_attribute("title") == f"{term.replace('_', ' ')} {drawn[term]:.3f} m"
         assert segment.size["width"] > 0
+        inside = segment.find_elements("css selector", ".segment-label")[0]
+        below = by_css(driver, f'#ukc-bar .stack-label[data-label-for="{term}"]')
+        label = inside if inside.is_displayed() else below[0]  # in the segment, or under it
+        assert label.is_displayed()
+        assert label.text == f"{term.replace('_', ' ')} {drawn[term]:.2f}", term
     net = by_css(driver, "#ukc-bar .segment.net")[0]
     assert abs(float(net.get_attribute("data-net")) - point["net_ukc_m"]) < 1e-9
     assert by_css(driver, "#ukc-bar .bottom-line")[0].text == "bottom"

@@ -24,6 +24,7 @@ export const TERM_DRAWN_M = 0.0005;
 
 let speedChart = null;
 let speedObserver = null;
+let barObserver = null;
 
 export function termWords(term) {
   return term.replace(/_/g, " ");
@@ -160,17 +161,68 @@ export function renderAllowanceBar(node, answer) {
     el("td", { class: "about" }, (net >= 0 ? "left under the keel"
       : `the allowances reach ${fixed(-net, 3)} m below the bottom`)
       + `; the policy asks ${fixed(required, 3)} m (dashed line)`)));
+  const labels = el("div", { class: "stack-labels" });
   node.append(
     el("p", { class: "muted small-print" }, `At the ${POINT_WORDS[point.name]}: keel `
        + `${fixed(point.static_keel_depth_m, 2)} m below the water, gross clearance `
        + `${fixed(taken + net, 3)} m, left to right from the keel to the bottom.`),
     bar,
     el("div", { class: "stack-scale" }, el("span", {}, "keel")),
+    labels,
     el("div", { class: "table-wrap" }, el("table", { class: "legend" },
       el("thead", {}, el("tr", {}, el("th", { scope: "col" }, "term"),
                          el("th", { scope: "col", class: "num" }, "m"),
                          el("th", { scope: "col" }, "method and source"))),
       legend)));
+  placeLabels(bar, labels);
+  if (barObserver) barObserver.disconnect();
+  let width = bar.clientWidth;
+  barObserver = new ResizeObserver(() => {
+    if (bar.clientWidth !== width) {
+      width = bar.clientWidth;
+      placeLabels(bar, labels);
+    }
+  });
+  barObserver.observe(bar);
+}
+
+/**
+ * Each segment's label inside it when it fits, else under the bar (centred under its segment,
+ * on as many lines as the labels need not to overlap), with the segment's colour.
+ */
+function placeLabels(bar, box) {
+  clear(box);
+  const barBox = bar.getBoundingClientRect();
+  if (!barBox.width) return;
+  const rows = []; // the right edge of the last label on each line, px
+  for (const segment of bar.querySelectorAll(".segment")) {
+    const inner = segment.querySelector(".segment-label");
+    inner.hidden = false;
+    if (inner.scrollWidth <= segment.clientWidth - 2) continue;
+    inner.hidden = true;
+    const swatch = el("span", { class: "swatch" });
+    swatch.style.background = segment.style.background;
+    if (segment.classList.contains("net")) {
+      swatch.classList.add("net", segment.classList.contains("go") ? "go" : "no-go");
+    }
+    const label = el("span", { class: "stack-label",
+                               dataset: { labelFor: segment.dataset.term || "net" } },
+                     swatch, inner.textContent);
+    box.append(label);
+    const width = label.offsetWidth;
+    const box_ = segment.getBoundingClientRect();
+    let x = box_.left - barBox.left + box_.width / 2 - width / 2;
+    x = Math.max(0, Math.min(x, barBox.width - width));
+    let row = rows.findIndex((right) => right + 8 <= x);
+    if (row < 0) {
+      row = rows.length;
+      rows.push(0);
+    }
+    rows[row] = x + width;
+    label.style.left = `${x.toFixed(1)}px`;
+    label.style.top = `${(row * 1.3).toFixed(2)}rem`;
+  }
+  box.style.height = `${(rows.length * 1.3).toFixed(2)}rem`;
 }
 
 /** Terms as rows, keel points as columns, the net UKC last. */
