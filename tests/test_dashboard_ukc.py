@@ -14,8 +14,11 @@ localhost port and Debian's headless Chromium; skipped, saying why, when either 
   button), and the verdict is on screen without scrolling sideways;
 - the API's 422 reasons sit next to the fields they name (a draft deeper than the water,
   half a sea state, a policy without a criterion);
+- the depth given as "depth now", a canal and a policy preset reach the API as it reads them
+  (and the answer shown is the API's for that body);
 - a tidal window run shows the API's latest safe departure, its open intervals and the UKC
-  along the route, at both widths;
+  along the route, at both widths; route points are added and removed, and a refusal naming
+  one (``route.points[i]...``) is shown at that point;
 - screenshots saved under ``tmp_path`` and copied to ``/tmp/ukc-dashboard-check-*.png``.
 """
 
@@ -373,3 +376,69 @@ def test_the_tidal_window_shows_the_api_latest_departure(live, tmp_path, size):
     screenshot(driver, f"check-transit-{size}", tmp_path)
     full_page_screenshot(driver, f"check-transit-{size}-full", tmp_path, *SIZES[size])
     assert severe_console_errors(driver) == []
+
+
+def test_depth_now_a_preset_and_a_canal_are_sent_as_the_api_reads_them(live):
+    from selenium.webdriver.support.ui import Select
+
+    service, driver = live
+    at_size(service, driver, "laptop")
+    fill_example(driver)
+    by_css(driver, 'input[name="ukc-depth-mode"][value="now"]')[0].click()
+    assert not by_css(driver, "#ukc-water-charted_depth_m")[0].is_displayed()
+    set_value(driver, "ukc-water-depth_m", 15.5)
+    Select(by_css(driver, "#ukc-water-channel-kind")[0]).select_by_value("canal")
+    set_value(driver, "ukc-water-channel-width_m", 300)
+    Select(by_css(driver, "#ukc-policy-preset")[0]).select_by_value("net_15_percent_min_1_5_m")
+    assert not by_css(driver, "#ukc-policy-net_ukc_m")[0].is_displayed()
+    for field in ("waves-significant_height_m", "waves-peak_period_s", "waves-direction_deg",
+                  "heel-turn_radius_m"):
+        set_value(driver, f"ukc-{field}", "")
+    expected = {key: value for key, value in UKC_CHECK_EXAMPLE.items()
+                if key not in ("waves", "heel")}
+    expected["water"] = {"depth_m": 15.5, "density_kg_m3": 1012.0,
+                         "channel": {"kind": "canal", "width_m": 300.0}}
+    expected["policy"] = {"preset": "net_15_percent_min_1_5_m"}
+    run_check(driver, 1)
+    result = by_css(driver, "#ukc-result")[0]
+    assert json.loads(result.get_attribute("data-request")) == expected
+    status, answer = service.call("POST", "/v1/ukc-checks", expected)
+    assert status in (200, 201), answer
+    assert by_css(driver, "#ukc-margin")[0].text == f"{answer['margin_m']:+.3f} m"
+    assert by_css(driver, "#ukc-verdict")[0].get_attribute("data-verdict") == answer["verdict"]
+    assert "wave_motion" not in {s.get_attribute("data-term")
+                                 for s in by_css(driver, "#ukc-bar .segment[data-term]")}
+
+
+def test_the_transit_route_is_edited_and_its_refusals_shown_at_the_point(live):
+    service, driver = live
+    at_size(service, driver, "laptop")
+    by_css(driver, '.tab[data-tab="transit"]')[0].click()
+    by_css(driver, "#tr-sample")[0].click()
+    by_css(driver, "#tr-add-point")[0].click()
+    rows = by_css(driver, "#tr-route-rows > fieldset")
+    assert len(rows) == len(TRANSIT_EXAMPLE["route"]["points"]) + 1
+    assert by_css(driver, "#tr-route-rows-4-chainage_m")[0].get_attribute("value") == "16000"
+    rows[-1].find_elements("css selector", "button.remove")[0].click()
+    rows[1].find_elements("css selector", "button.remove")[0].click()  # the bar goes
+    body = driver.execute_async_script(
+        "const done = arguments[0];"
+        "import(new URL('static/js/transit.js', document.baseURI).href).then("
+        "  (m) => done(m.transitRequest()));")
+    points = TRANSIT_EXAMPLE["route"]["points"]
+    assert body["route"]["points"] == [points[0], points[2], points[3]]
+    assert by_css(driver, "#tr-route-rows-1-chainage_m")[0].get_attribute(
+        "data-field") == "route.points[1].chainage_m"
+
+    # Chainage going backwards: the API names the point; the page shows it there.
+    set_value(driver, "tr-route-rows-1-chainage_m", 20000)
+    bad = {**TRANSIT_EXAMPLE, "route": {"points": [points[0], {**points[2], "chainage_m": 20000.0},
+                                                   points[3]]}}
+    status, refused = service.call("POST", "/v1/transits", bad)
+    assert status == 422, refused
+    field = refused["detail"][0]["field"]
+    assert field.startswith("route.points[")
+    by_css(driver, "#tr-run")[0].click()
+    selector = f'#tr-route .field-error[data-error-for="{field}"]'
+    wait_for(driver, lambda d: by_css(d, selector), what="the chainage's error")
+    assert by_css(driver, selector)[0].text == refused["detail"][0]["reason"]
