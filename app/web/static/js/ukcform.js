@@ -23,7 +23,7 @@ export const POLICY_PRESETS = [
   ["net_10_percent", "Net UKC 10 % of the static draft"],
   ["net_12_5_percent", "Net UKC 12.5 % of the static draft (Antwerp's approaches)"],
   ["net_15_percent_min_1_5_m", "15 % of the static draft, at least 1.5 m"],
-  ["pianc_gross_1_10", "PIANC WG 121: gross UKC h/T ≥ 1.10 (sheltered, no waves)"],
+  ["pianc_gross_1_10", "PIANC 2014 (Report 121): gross UKC h/T ≥ 1.10 (sheltered, no waves)"],
 ];
 
 const SAMPLE_HULL = "gourlay_containership";
