@@ -144,3 +144,15 @@ def test_impossible_waves_are_refused_naming_the_field(client, waves):
     refused = client.post("/v1/ukc-checks", json={**BODY, "waves": waves})
     assert refused.status_code == 422, refused.text
     assert refused.json()["detail"][0]["field"].startswith("waves."), refused.json()
+
+
+def test_the_policy_presets_are_listed_and_usable(client):
+    presets = client.get("/v1/policy-presets").json()["items"]
+    names = {p["name"] for p in presets}
+    assert {"net_10_percent", "net_15_percent_min_1_5_m", "pianc_gross_1_10"} <= names
+    for preset in presets:
+        answer = client.post("/v1/ukc-checks", json={**BODY, "policy": {"preset": preset["name"]},
+                                                     "outputs": {"max_speed": False,
+                                                                 "max_draft": False}})
+        assert answer.status_code == 201, answer.text
+        assert answer.json()["policy"] == preset["policy"]

@@ -231,3 +231,12 @@ def list_checks(session, limit: int, offset: int, ship: str | None,
     return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
                        "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
             "total": total, "limit": limit, "offset": offset}
+
+
+def policy_presets() -> list[dict]:
+    """The named policies with what each requires and its source."""
+    return [{"name": name, "policy": policy.describe(), "source": policy.source,
+             **{k: getattr(policy, k) for k in ("net_ukc_m", "net_ukc_percent_of_draft",
+                                                 "rule", "gross_ukc_ratio")
+                if getattr(policy, k) is not None}}
+            for name, policy in POLICY_PRESETS.items()]

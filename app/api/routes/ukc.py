@@ -16,7 +16,7 @@ from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
 from app.services.plots import FORMATS, render, transit_figure
 from app.services.ships import NotFound
 from app.services.transit import list_transits, stored_transit, transit_csv, transit_through_cache
-from app.services.ukc import check_through_cache, list_checks, stored_check
+from app.services.ukc import check_through_cache, list_checks, policy_presets, stored_check
 
 router = APIRouter(prefix="/v1", tags=["ukc"], responses=ERROR_RESPONSES)
 
@@ -33,6 +33,12 @@ def post_ukc_check(body: UkcCheckRequest, request: Request,
                                           api_key_id=principal.key_id)
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
+
+
+@router.get("/policy-presets", summary="The named UKC policies a check may use as "
+            "{\"preset\": NAME}", dependencies=[Depends(require_scope("read"))])
+def get_policy_presets() -> dict:
+    return {"items": policy_presets()}
 
 
 @router.get("/ukc-checks", summary="Stored UKC checks, newest first",
