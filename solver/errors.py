@@ -19,6 +19,9 @@ class SolverError(ValueError):
         Why it was refused, in plain words.
     """
 
+    error_type = "invalid_input"
+    """The ``type`` of the service's 422 detail for this error."""
+
     def __init__(self, field: str, reason: str):
         self.field = field
         self.reason = reason
@@ -36,3 +39,15 @@ class InputError(SolverError):
 
 class PhysicsError(SolverError):
     """Well-formed but physically impossible input (draft >= depth, transcritical flow, ...)."""
+
+    error_type = "physically_impossible"
+
+
+class NotFiniteError(SolverError):
+    """A computed result is NaN or infinite (the input lies where the theory breaks down).
+
+    ``field`` names the input that led there when it is known, otherwise the path of the
+    number in the result (``result.ships[0].steady.sinkage_lcf_m``).
+    """
+
+    error_type = "not_finite"

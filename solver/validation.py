@@ -45,6 +45,41 @@ def non_negative(value, name: str) -> float:
     return out
 
 
+def in_range(value, name: str, low: float | None = None, high: float | None = None, *,
+             low_open: bool = False, high_open: bool = False, unit: str = "",
+             optional: bool = False) -> float | None:
+    """``value`` as a finite float in ``[low, high]`` (``(low`` with ``low_open``, ``high)``
+    with ``high_open``; ``None`` bounds are open ends), else :class:`InputError` naming
+    ``name`` and the range (``unit`` appended to the numbers, e.g. ``" m"``)."""
+    out = finite_number(value, name, optional=optional)
+    if out is None:
+        return None
+    below = low is not None and (out <= low if low_open else out < low)
+    above = high is not None and (out >= high if high_open else out > high)
+    if below or above:
+        left = "" if low is None else f"{'(' if low_open else '['}{low:g}{unit}"
+        right = "" if high is None else f"{high:g}{unit}{')' if high_open else ']'}"
+        if low is None:
+            words = f"must be {'less than' if high_open else 'at most'} {high:g}{unit}"
+        elif high is None:
+            words = f"must be {'more than' if low_open else 'at least'} {low:g}{unit}"
+        else:
+            words = f"must lie in {left}, {right}"
+        raise InputError(name, f"{words} (got {out:g}{unit})")
+    return out
+
+
+def vector_in_range(values, name: str, low: float | None = None, high: float | None = None,
+                    *, size: int | None = None, unit: str = "") -> np.ndarray:
+    """:func:`finite_vector` whose every entry lies in ``[low, high]`` (``name[i]`` named)."""
+    array = finite_vector(values, name, size)
+    bad = np.flatnonzero(((array < low) if low is not None else False)
+                         | ((array > high) if high is not None else False))
+    if bad.size:
+        in_range(float(array[bad[0]]), f"{name}[{bad[0]}]", low, high, unit=unit)
+    return array
+
+
 def coefficient(value, name: str) -> float:
     """A form coefficient: a finite float in (0, 1]."""
     out = finite_number(value, name)

@@ -142,9 +142,11 @@ def validation_details(errors) -> list[dict]:
 
 
 def solver_details(exc: SolverError) -> list[dict]:
-    kind = "physically_impossible" if isinstance(exc, PhysicsError) else "invalid_input"
-    return [{"field": exc.field, "reason": exc.reason, "type": kind,
-             "loc": ["body", *exc.field.replace("[", ".").replace("]", "").split(".")]}]
+    kind = getattr(exc, "error_type", None) or (
+        "physically_impossible" if isinstance(exc, PhysicsError) else "invalid_input")
+    parts = exc.field.replace("[", ".").replace("]", "").split(".")
+    where = [] if parts[0] == "result" else ["body"]  # a result path, not an input field
+    return [{"field": exc.field, "reason": exc.reason, "type": kind, "loc": [*where, *parts]}]
 
 
 def install_error_handlers(app: FastAPI) -> None:

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
 from pydantic import Field
 
 from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.ship import ShipSpec
+from app.schemas.units import Clearance, Distance
 from app.schemas.water import WaterSpec
 
 ENCOUNTER_EXAMPLE = {
@@ -29,11 +30,11 @@ class EncounterRequest(RequestModel):
                             "sails separation_m further across).")
     water: WaterSpec
     kind: Literal["head_on", "overtaking"] = Field(description="Opposite or same headings.")
-    separation_m: Annotated[float, Field(gt=0.0, le=20000.0, allow_inf_nan=False)] = Field(
+    separation_m: Distance = Field(
         description="Transverse distance between the ships' centrelines, m.")
     dynamic: bool = Field(False, description="Dynamic heave and pitch (eq 11-17) instead of the "
                           "quasi-steady hydrostatic balance.")
-    required_ukc_m: Annotated[float, Field(ge=0.0, le=100.0)] | None = Field(
+    required_ukc_m: Clearance | None = Field(
         None, description="Required keel clearance, m: the answer says whether it is kept.")
 
 

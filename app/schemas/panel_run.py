@@ -8,7 +8,19 @@ from pydantic import Discriminator, Field, Tag, model_validator
 
 from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.encounter import ENCOUNTER_EXAMPLE, EncounterRequest, EncounterResponse
-from app.schemas.ship import HullSpec, PositiveFloat
+from app.schemas.ship import HullSpec
+from app.schemas.units import (
+    Angle,
+    Coordinate,
+    Density,
+    Frequency,
+    Height,
+    Radius,
+    Speed,
+    WaveDepth,
+    WavelengthRatio,
+    quantity,
+)
 from solver.panel.encounter import DEFAULT_GIRTH_PANELS, DEFAULT_LENGTH_PANELS, DEFAULT_POSITIONS
 
 PANEL_ENCOUNTER_EXAMPLE = {**ENCOUNTER_EXAMPLE, "problem": "encounter",
@@ -51,13 +63,32 @@ PANEL_WAVES_EXAMPLE = {
     "mesh": {"panels_length": 30, "panels_girth": 6, "panels_per_wavelength": 12},
 }
 
+PANEL_WAVES_SPEED_EXAMPLE = {
+    "problem": "waves",
+    "ships": [{"name": "Barge", "hull": {"library": "wigley", "scale": 0.1}, "lcg_m": 5.0,
+               "vcg_m": -0.4, "radii_of_gyration": {"roll_m": 0.35, "pitch_m": 2.5,
+                                                    "yaw_m": 2.5},
+               "restrained_dofs": ["surge", "sway", "yaw"], "roll_damping_fraction": 0.1}],
+    "depth_m": 5.0, "density_kg_m3": 1000.0, "speed_kn": 2.0, "headings_deg": [180.0],
+    "frequencies_rad_s": [2.0, 3.0],
+    "mesh": {"panels_length": 12, "panels_girth": 3, "panels_per_wavelength": 6,
+             "kelvin_panels": 0},
+}
+PANEL_WAVES_PAIR_EXAMPLE = {**PANEL_WAVES_EXAMPLE, "longitudinal_offset_m": 10.0}
+
+MAX_FREQUENCIES = 60
+"""Most wave frequencies (or wavelengths) of one wave run."""
+DampingFraction = quantity("-", ge=0.0, lt=1.0, what="Fraction of critical damping")
+WaveSeparation = quantity("m", ge=0.01, le=5000.0, what="Distance")
+WaveOffset = quantity("m", ge=-5000.0, le=5000.0, what="Position")
+
 
 class RadiiOfGyration(RequestModel):
     """Radii of gyration about axes through the centre of gravity, m."""
 
-    roll_m: PositiveFloat
-    pitch_m: PositiveFloat
-    yaw_m: PositiveFloat
+    roll_m: Radius = Field(description="About the longitudinal axis, m.")
+    pitch_m: Radius = Field(description="About the transverse axis, m.")
+    yaw_m: Radius = Field(description="About the vertical axis, m.")
 
 
 class WaveShipSpec(RequestModel):
@@ -65,26 +96,25 @@ class WaveShipSpec(RequestModel):
 
     name: str | None = Field(None, max_length=200)
     hull: HullSpec
-    lcg_m: float | None = Field(None, allow_inf_nan=False, description="Longitudinal centre "
-                                "of gravity, m forward from the AP (default: the LCB).")
-    vcg_m: float | None = Field(None, allow_inf_nan=False, ge=-100.0, le=100.0,
-                                description="Vertical centre of gravity, m above the still "
+    lcg_m: Coordinate | None = Field(None, description="Longitudinal centre of gravity, m "
+                                     "forward from the AP (default: the LCB).")
+    vcg_m: Height | None = Field(None, description="Vertical centre of gravity, m above the still "
                                 "waterline (negative: below). Default: at the waterline, "
                                 "warned.")
     radii_of_gyration: RadiiOfGyration | None = Field(
         None, description="Default 0.35 B, 0.25 Lpp, 0.25 Lpp, warned.")
     restrained_dofs: list[Dof] = Field(default_factory=list, max_length=6,
                                        description="Modes held fixed (motion 0).")
-    roll_damping_fraction: Annotated[float, Field(ge=0.0, lt=1.0)] | None = Field(
+    roll_damping_fraction: DampingFraction | None = Field(
         None, description="Roll damping as a fraction of critical (seed 001 eq 42), the "
         "viscous part added to the radiation damping.")
 
 
 class WaveMeshSpec(MeshSpec):
-    panels_per_wavelength: Annotated[float, Field(ge=4.0, le=30.0)] = Field(
+    panels_per_wavelength: quantity("-", ge=4.0, le=30.0, what="Panels") = Field(
         15.0, description="Free-surface panels per shortest wavelength (12-15 for a few % "
         "accuracy).")
-    kelvin_panels: Annotated[float, Field(ge=0.0, le=12.0)] = Field(
+    kelvin_panels: quantity("-", ge=0.0, le=12.0, what="Panels") = Field(
         4.0, description="With forward speed and tau > 1/4: free-surface panels per transverse "
         "Kelvin wavelength 2 pi U^2 / g at least (at most three times finer than the ring "
         "waves need); 0 meshes for the ring and incident waves only, as seed 001's grids do.")
@@ -95,32 +125,34 @@ class PanelWavesRequest(RequestModel):
     wave pattern."""
 
     model_config = {**RequestModel.model_config,
-                    "json_schema_extra": {"examples": [PANEL_WAVES_EXAMPLE]}}
+                    "json_schema_extra": {"examples": [PANEL_WAVES_EXAMPLE,
+                                                       PANEL_WAVES_SPEED_EXAMPLE,
+                                                       PANEL_WAVES_PAIR_EXAMPLE]}}
 
     problem: Literal["waves"] = Field(description="Radiation, diffraction and motions.")
     ships: list[WaveShipSpec] = Field(min_length=1, max_length=2)
-    depth_m: PositiveFloat | None = Field(None, le=10000.0, description="Water depth, m "
-                                          "(absent: deep water).")
-    density_kg_m3: Annotated[float, Field(ge=990.0, le=1050.0)] = 1025.0
-    separation_m: PositiveFloat | None = Field(None, le=5000.0, description="Transverse "
-                                               "distance between the centrelines, m (the "
-                                               "second ship to port); needed for two ships.")
-    longitudinal_offset_m: float = Field(0.0, ge=-5000.0, le=5000.0, description="The "
-                                         "second ship's midships ahead of the first's, m.")
-    speed_kn: Annotated[float, Field(ge=0.0, le=60.0)] = Field(0.0, description="Common "
+    depth_m: WaveDepth | None = Field(None, description="Water depth, m (absent: deep "
+                                      "water).")
+    density_kg_m3: Density = Field(1025.0, description="Water density, kg/m^3.")
+    separation_m: WaveSeparation | None = Field(None, description="Transverse "
+                                          "distance between the centrelines, m (the second "
+                                          "ship to port); needed for two ships.")
+    longitudinal_offset_m: WaveOffset = Field(0.0, description="The "
+                                              "second ship's midships ahead of the first's, m.")
+    speed_kn: Speed = Field(0.0, description="Common "
         "forward speed of the ships (in +x), knots. With speed the problems are solved at the "
         "encounter frequencies omega_e = omega_0 - k U cos(heading) (seed 001 s. 2-3), head to "
         "beam seas only (cos(heading) <= 0); in finite depth the depth Froude number U / "
         "sqrt(g h) must stay below 0.9.")
-    headings_deg: list[Annotated[float, Field(ge=-360.0, le=360.0)]] = Field(
+    headings_deg: list[Angle] = Field(
         default_factory=lambda: [180.0], min_length=1, max_length=12,
         description="Wave directions: 180 head seas, 90 beam seas from starboard (with "
         "speed: 90 to 270, head to beam seas).")
-    frequencies_rad_s: list[Annotated[float, Field(gt=0.0, le=20.0)]] | None = Field(
-        None, min_length=1, max_length=60, description="Wave frequencies omega_0 "
+    frequencies_rad_s: list[Frequency] | None = Field(
+        None, min_length=1, max_length=MAX_FREQUENCIES, description="Wave frequencies omega_0 "
         "(earth-fixed; with speed the encounter frequencies follow), rad/s.")
-    wavelength_over_length: list[Annotated[float, Field(gt=0.0, le=20.0)]] | None = Field(
-        None, min_length=1, max_length=60, description="Or wavelengths over the first "
+    wavelength_over_length: list[WavelengthRatio] | None = Field(
+        None, min_length=1, max_length=MAX_FREQUENCIES, description="Or wavelengths over the first "
         "ship's Lpp.")
     mesh: WaveMeshSpec = Field(default_factory=WaveMeshSpec)
     radiation_condition: Literal["auto", "eigenfunction", "doppler", "sommerfeld",

@@ -7,8 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from app.schemas.base import RequestModel
-
-PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+from app.schemas.units import Density, Depth, Width
 
 
 class OpenChannel(RequestModel):
@@ -17,13 +16,13 @@ class OpenChannel(RequestModel):
 
 class CanalChannel(RequestModel):
     kind: Literal["canal"]
-    width_m: PositiveFloat = Field(description="Width between the canal walls, m.")
+    width_m: Width = Field(description="Width between the canal walls, m.")
 
 
 class DredgedChannelSpec(RequestModel):
     kind: Literal["dredged"]
-    width_m: PositiveFloat = Field(description="Width of the dredged trench, m.")
-    outer_depth_m: PositiveFloat = Field(description="Depth of the water beside the trench, m.")
+    width_m: Width = Field(description="Width of the dredged trench, m.")
+    outer_depth_m: Depth = Field(description="Depth of the water beside the trench, m.")
 
 
 ChannelSpec = Annotated[OpenChannel | CanalChannel | DredgedChannelSpec,
@@ -31,6 +30,12 @@ ChannelSpec = Annotated[OpenChannel | CanalChannel | DredgedChannelSpec,
 
 
 class WaterSpec(RequestModel):
-    depth_m: PositiveFloat = Field(description="Water depth (in the trench), m.", examples=[15.0])
-    density_kg_m3: Annotated[float, Field(ge=900.0, le=1100.0)] = 1025.0
+    model_config = {**RequestModel.model_config, "json_schema_extra": {"examples": [
+        {"depth_m": 15.0, "density_kg_m3": 1025.0, "channel": {"kind": "open"}},
+        {"depth_m": 15.0, "channel": {"kind": "canal", "width_m": 300.0}},
+        {"depth_m": 15.0, "channel": {"kind": "dredged", "width_m": 250.0,
+                                      "outer_depth_m": 9.0}}]}}
+
+    depth_m: Depth = Field(description="Water depth (in the trench), m.", examples=[15.0])
+    density_kg_m3: Density = Field(1025.0, description="Water density, kg/m^3.")
     channel: ChannelSpec = Field(default_factory=OpenChannel)

@@ -19,6 +19,7 @@ from app.schemas.encounter import (
     TrimPeakOut,
     TrimPeaksOut,
 )
+from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
 from app.services.squat import build_water
 from solver.constants import knots_to_m_s, m_s_to_knots
@@ -96,7 +97,8 @@ def solve_encounter(request: EncounterRequest, hulls=None) -> EncounterResponse:
     Raises
     ------
     solver.errors.SolverError
-        With the field path relative to the request body.
+        With the field path relative to the request body; ``NotFiniteError`` for an answer
+        that is not finite (it is then neither returned nor stored).
     """
     if hulls is None:
         hulls = (build_hull(request.ship.hull, "ship.hull"),
@@ -105,7 +107,7 @@ def solve_encounter(request: EncounterRequest, hulls=None) -> EncounterResponse:
     ship, other = encounter_ships(request, hulls)
     result = encounter(ship, other, water, request.kind, request.separation_m,
                        dynamic=request.dynamic)
-    return encounter_response(request, hulls, water, result, METHOD)
+    return ensure_finite(encounter_response(request, hulls, water, result, METHOD))
 
 
 def encounter_ships(request: EncounterRequest, hulls) -> tuple[EncounterShip, EncounterShip]:

@@ -27,6 +27,7 @@ from app.services.encounters import (
     encounter_ships,
     solve_encounter,
 )
+from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
 from app.services.panel_waves import (
     WAVES_MODEL_VERSION,
@@ -186,10 +187,11 @@ def run_panel_encounter(payload: dict, progress=None) -> dict:
 
 
 def run_panel(payload: dict, progress=None) -> dict:
-    """Solve a queued panel run of either problem (the job's task)."""
+    """Solve a queued panel run of either problem (the job's task); every number of the
+    result finite (:func:`app.services.finite.ensure_finite`) before it is stored."""
     if payload.get("problem") == "waves":
-        return run_wave_problem(payload, progress=progress)
-    return run_panel_encounter(payload, progress=progress)
+        return ensure_finite(run_wave_problem(payload, progress=progress))
+    return ensure_finite(run_panel_encounter(payload, progress=progress))
 
 
 def panel_run_out(job: Job, cached: bool = False, with_result: bool = True) -> dict:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from app.schemas.squat import EmpiricalOut, SquatRequest, SquatResponse
 from app.schemas.water import WaterSpec
+from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
 from solver.constants import knots_to_m_s
 from solver.empirical import empirical_case, evaluate_all
@@ -53,7 +54,8 @@ def compute_squat(request: SquatRequest) -> SquatResponse:
     Raises
     ------
     SolverError
-        Input the solver refuses (field path relative to the request body).
+        Input the solver refuses (field path relative to the request body), or an answer
+        that is not finite (``NotFiniteError``).
     """
     hull = build_hull(request.ship.hull)
     water = build_water(request.water)
@@ -61,7 +63,7 @@ def compute_squat(request: SquatRequest) -> SquatResponse:
     result = steady_squat(hull, speed, water, track_offset_m=request.ship.track_offset_m)
     empirical, notes = empirical_estimates(hull, speed, water)
     hydro = hull.hydrostatics.as_dict()
-    return SquatResponse(
+    return ensure_finite(SquatResponse(
         ship_name=request.ship.name, hull_name=hull.name, speed_kn=request.ship.speed_kn,
         depth_m=water.depth_m, depth_froude=result.depth_froude, regime=result.regime,
         channel=result.channel, method=METHOD, sinkage_lcf_m=result.sinkage_lcf_m,
@@ -72,4 +74,4 @@ def compute_squat(request: SquatRequest) -> SquatResponse:
         ukc_bow_m=result.ukc_bow_m, ukc_stern_m=result.ukc_stern_m, min_ukc_m=result.min_ukc_m,
         min_ukc_x_m=result.min_ukc_x_m, hydrostatics=hydro, empirical=empirical,
         warnings=[*result.warnings, *notes],
-    )
+    ))

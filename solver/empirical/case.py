@@ -12,9 +12,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from solver.constants import GRAVITY_M_S2
+from solver.constants import (
+    GRAVITY_M_S2,
+    GRAVITY_RANGE_M_S2,
+    MAX_LENGTH_M,
+    MAX_SPEED_M_S,
+    MAX_VOLUME_M3,
+    MIN_LENGTH_M,
+)
 from solver.errors import InputError, PhysicsError
-from solver.validation import coefficient, finite_number, positive
+from solver.validation import coefficient, in_range
+
+
+def _length(value, name: str) -> float:
+    return in_range(value, name, MIN_LENGTH_M, MAX_LENGTH_M, unit=" m")
 
 CHANNELS = ("open", "canal", "dredged")
 """Channel configurations understood by the formulas (PIANC 2014: U, C and R)."""
@@ -86,16 +97,15 @@ class EmpiricalCase:
 
     def __post_init__(self) -> None:
         put = object.__setattr__
-        put(self, "lpp_m", positive(self.lpp_m, "lpp_m"))
-        put(self, "beam_m", positive(self.beam_m, "beam_m"))
-        put(self, "draft_m", positive(self.draft_m, "draft_m"))
+        put(self, "lpp_m", _length(self.lpp_m, "lpp_m"))
+        put(self, "beam_m", _length(self.beam_m, "beam_m"))
+        put(self, "draft_m", _length(self.draft_m, "draft_m"))
         put(self, "block_coefficient", coefficient(self.block_coefficient, "block_coefficient"))
-        speed = finite_number(self.speed_m_s, "speed_m_s")
-        if speed < 0.0:
-            raise InputError("speed_m_s", f"must be >= 0 (got {speed:g})")
-        put(self, "speed_m_s", speed)
-        put(self, "depth_m", positive(self.depth_m, "depth_m"))
-        put(self, "gravity_m_s2", positive(self.gravity_m_s2, "gravity_m_s2"))
+        put(self, "speed_m_s", in_range(self.speed_m_s, "speed_m_s", 0.0, MAX_SPEED_M_S,
+                                        unit=" m/s"))
+        put(self, "depth_m", _length(self.depth_m, "depth_m"))
+        put(self, "gravity_m_s2", in_range(self.gravity_m_s2, "gravity_m_s2",
+                                           *GRAVITY_RANGE_M_S2, unit=" m/s^2"))
         if self.draft_m >= self.depth_m:
             raise PhysicsError(
                 "draft_m",
@@ -105,9 +115,9 @@ class EmpiricalCase:
             raise InputError("channel", f"must be one of {CHANNELS} (got {self.channel!r})")
 
         if self.width_m is not None:
-            put(self, "width_m", positive(self.width_m, "width_m"))
+            put(self, "width_m", _length(self.width_m, "width_m"))
         if self.outer_depth_m is not None:
-            put(self, "outer_depth_m", positive(self.outer_depth_m, "outer_depth_m"))
+            put(self, "outer_depth_m", _length(self.outer_depth_m, "outer_depth_m"))
         if self.channel in ("canal", "dredged"):
             if self.width_m is None:
                 raise InputError("width_m", f"is required for channel={self.channel!r}")
@@ -131,7 +141,8 @@ class EmpiricalCase:
             if value is not None:
                 put(self, name, coefficient(value, name))
         if self.displacement_m3 is not None:
-            put(self, "displacement_m3", positive(self.displacement_m3, "displacement_m3"))
+            put(self, "displacement_m3", in_range(self.displacement_m3, "displacement_m3", 0.0,
+                                                  MAX_VOLUME_M3, low_open=True, unit=" m^3"))
 
 
 @dataclass(frozen=True)

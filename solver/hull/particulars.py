@@ -104,10 +104,11 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
+from solver.constants import MAX_LENGTH_M, MAX_VOLUME_M3, MIN_LENGTH_M
 from solver.errors import InputError
 from solver.hull.hydrostatics import quadrature_nodes
 from solver.hull.sections import SectionHull
-from solver.validation import finite_number, non_negative, positive
+from solver.validation import finite_number, in_range, non_negative
 
 BLOCK_COEFFICIENT_RANGE = (0.30, 0.95)
 """Open interval of block coefficients accepted."""
@@ -205,19 +206,23 @@ class Particulars:
 
     def __post_init__(self):
         values = {
-            "lpp_m": positive(self.lpp_m, "lpp_m"),
-            "beam_m": positive(self.beam_m, "beam_m"),
-            "draft_m": positive(self.draft_m, "draft_m"),
+            "lpp_m": in_range(self.lpp_m, "lpp_m", MIN_LENGTH_M, MAX_LENGTH_M, unit=" m"),
+            "beam_m": in_range(self.beam_m, "beam_m", MIN_LENGTH_M, MAX_LENGTH_M, unit=" m"),
+            "draft_m": in_range(self.draft_m, "draft_m", MIN_LENGTH_M, MAX_LENGTH_M,
+                                unit=" m"),
             "block_coefficient": finite_number(self.block_coefficient, "block_coefficient",
                                          optional=True),
             "waterplane_coefficient": finite_number(self.waterplane_coefficient,
                                               "waterplane_coefficient", optional=True),
             "midship_coefficient": finite_number(self.midship_coefficient, "midship_coefficient",
                                            optional=True),
-            "lcb_m": finite_number(self.lcb_m, "lcb_m", optional=True),
-            "lcf_m": finite_number(self.lcf_m, "lcf_m", optional=True),
-            "displacement_m3": positive(self.displacement_m3, "displacement_m3",
-                                         optional=True),
+            "lcb_m": in_range(self.lcb_m, "lcb_m", -MAX_LENGTH_M, MAX_LENGTH_M, unit=" m",
+                              optional=True),
+            "lcf_m": in_range(self.lcf_m, "lcf_m", -MAX_LENGTH_M, MAX_LENGTH_M, unit=" m",
+                              optional=True),
+            "displacement_m3": in_range(self.displacement_m3, "displacement_m3", 0.0,
+                                        MAX_VOLUME_M3, low_open=True, unit=" m^3",
+                                        optional=True),
             "aft_extremity_m": non_negative(self.aft_extremity_m, "aft_extremity_m"),
             "forward_extremity_m": non_negative(self.forward_extremity_m,
                                                  "forward_extremity_m"),

@@ -21,8 +21,9 @@ from functools import cached_property
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from solver.constants import MAX_AREA_M2, MAX_LENGTH_M, MIN_LENGTH_M
 from solver.errors import InputError
-from solver.validation import finite_vector, positive
+from solver.validation import in_range, vector_in_range
 
 MIN_STATIONS = 5
 
@@ -74,16 +75,19 @@ class SectionHull:
     draft_estimated: bool = field(default=False, init=False)
 
     def __post_init__(self):
-        x = finite_vector(self.x_m, "x_m")
+        x = vector_in_range(self.x_m, "x_m", -MAX_LENGTH_M, MAX_LENGTH_M, unit=" m")
         if x.size < MIN_STATIONS:
             raise InputError("x_m", f"needs at least {MIN_STATIONS} stations (got {x.size})")
         steps = np.diff(x)
         if np.any(steps <= 0.0):
             i = int(np.flatnonzero(steps <= 0.0)[0]) + 1
             raise InputError(f"x_m[{i}]", "stations must be strictly increasing")
+        if x[-1] - x[0] < MIN_LENGTH_M:
+            raise InputError("x_m", f"the stations span {x[-1] - x[0]:g} m: less than the "
+                             f"shortest hull, {MIN_LENGTH_M:g} m")
         arrays = {}
-        for name in ("area_m2", "beam_m"):
-            values = finite_vector(getattr(self, name), name)
+        for name, high in (("area_m2", MAX_AREA_M2), ("beam_m", MAX_LENGTH_M)):
+            values = vector_in_range(getattr(self, name), name, None, high)
             if values.size != x.size:
                 raise InputError(name, f"has {values.size} values for {x.size} stations")
             negative = np.flatnonzero(values < 0.0)
@@ -96,18 +100,22 @@ class SectionHull:
             raise InputError("beam_m", "all waterline beams are zero: no waterplane")
         keel = None
         if self.keel_depth_m is not None:
-            keel = finite_vector(self.keel_depth_m, "keel_depth_m")
+            keel = vector_in_range(self.keel_depth_m, "keel_depth_m", None, MAX_LENGTH_M,
+                                   unit=" m")
             if keel.size != x.size:
                 raise InputError("keel_depth_m", f"has {keel.size} values for {x.size} stations")
             if np.any(keel < 0.0):
                 i = int(np.flatnonzero(keel < 0.0)[0])
                 raise InputError(f"keel_depth_m[{i}]", "must not be negative")
-        lpp = x[-1] if self.lpp_m is None else positive(self.lpp_m, "lpp_m")
-        if self.lpp_m is not None and not (x[0] < lpp and 0.0 < x[-1]):
+        lpp = x[-1] if self.lpp_m is None else in_range(self.lpp_m, "lpp_m", MIN_LENGTH_M,
+                                                         MAX_LENGTH_M, unit=" m")
+        if self.lpp_m is not None and not (x[0] < lpp and 0.0 < x[-1]
+                                           and x[0] < 0.5 * lpp < x[-1]):
             raise InputError("lpp_m", "the perpendiculars (x = 0 and x = lpp_m) must lie "
-                             "within or near the stations")
+                             "within or near the stations, and midships (x = lpp_m / 2) "
+                             "within them")
         if self.draft_m is not None:
-            draft = positive(self.draft_m, "draft_m")
+            draft = in_range(self.draft_m, "draft_m", MIN_LENGTH_M, MAX_LENGTH_M, unit=" m")
         elif keel is not None:
             draft = float(np.interp(0.5 * lpp, x, keel))
         else:
@@ -210,7 +218,7 @@ class SectionHull:
     # ------------------------------------------------------------------ transformations
     def scaled(self, scale: float, name: str | None = None) -> SectionHull:
         """Geometrically similar hull: lengths times ``scale``, areas times ``scale**2``."""
-        s = positive(scale, "scale")
+        s = in_range(scale, "scale", 1e-6, 1e6)
         keel = None if self.keel_depth_m is None else self.keel_depth_m * s
         return SectionHull(
             x_m=self.x_m * s, area_m2=self.area_m2 * s * s, beam_m=self.beam_m * s,

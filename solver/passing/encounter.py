@@ -50,6 +50,9 @@ from solver.squat.water import Canal, DredgedChannel, Water
 
 KINDS = ("head_on", "overtaking")
 NEAR_SPACING_FRACTION = 1.0 / 80.0
+MAX_ENCOUNTER_SAMPLES = 2.0e7
+"""Most positions x source nodes of the longer hull an encounter is computed with (about
+160 MB of float64 per array)."""
 FAR_EXTENT = 40.0
 CLOSE_SEPARATION_FRACTION = 0.5
 LENGTH_RATIO_WARNING = 2.0
@@ -121,16 +124,23 @@ class EncounterResult:
     warnings: tuple[str, ...] = field(default_factory=tuple)
 
 
+def position_count(length_short: float, length_long: float, lateral_scale: float,
+                   extent: float = FAR_EXTENT) -> int:
+    """How many positions :func:`position_grid` takes by default."""
+    c = 0.5 * length_long
+    u_max = math.asinh(extent * max(length_long, lateral_scale) / c)
+    du = NEAR_SPACING_FRACTION * length_short / c
+    return int(2 * math.ceil(u_max / du)) + 1
+
+
 def position_grid(length_short: float, length_long: float, lateral_scale: float,
                   n_positions: int | None = None, extent: float = FAR_EXTENT) -> np.ndarray:
     """Positions ``x_cc`` from approach to departure (decreasing), m (see module docstring);
     out to ``extent`` times the larger of the longer length and ``lateral_scale``."""
     c = 0.5 * length_long
-    extent = extent * max(length_long, lateral_scale)
-    u_max = math.asinh(extent / c)
+    u_max = math.asinh(extent * max(length_long, lateral_scale) / c)
     if n_positions is None:
-        du = NEAR_SPACING_FRACTION * length_short / c
-        n_positions = int(2 * math.ceil(u_max / du)) + 1
+        n_positions = position_count(length_short, length_long, lateral_scale, extent)
     u = np.linspace(u_max, -u_max, int(n_positions))
     return c * np.sinh(u)
 
@@ -175,6 +185,27 @@ def check_encounter_inputs(ship: EncounterShip, other: EncounterShip, water: Wat
                            "keep station and never pass")
     check_ship_in_water(ship.hull, water, ship.track_offset_m, "ship")
     check_ship_in_water(other.hull, water, other.track_offset_m, "other")
+    check_encounter_size(ship, other, water, separation)
+
+
+def check_encounter_size(ship: EncounterShip, other: EncounterShip, water: Water,
+                         separation: float, nodes: int = DEFAULT_NODES) -> None:
+    """Refuse an encounter whose position grid times the longer hull's source nodes (both
+    hulls sampled at the shorter one's node spacing) exceeds :data:`MAX_ENCOUNTER_SAMPLES`:
+    ships of very different lengths, or tracks many ship lengths apart."""
+    lengths = [s.hull.submerged_length_m for s in (ship, other)]
+    betas = [math.sqrt(abs(1.0 - water.depth_froude(s.speed_m_s) ** 2)) for s in (ship, other)]
+    short, long = min(lengths), max(lengths)
+    lateral = max(betas) * separation
+    samples = position_count(short, long, lateral) * nodes * long / short
+    if samples > MAX_ENCOUNTER_SAMPLES:
+        field = "separation_m" if lateral > long else (
+            "ship.hull" if lengths[0] < lengths[1] else "other.hull")
+        raise PhysicsError(field, f"an encounter of ships {lengths[0]:.3g} m and "
+                           f"{lengths[1]:.3g} m long, {separation:g} m apart, needs "
+                           f"{samples:.3g} samples, more than the {MAX_ENCOUNTER_SAMPLES:.0e} "
+                           "this service computes: the slender-body interaction is meant for "
+                           "ships of comparable length within a few lengths of each other")
 
 
 def encounter(ship: EncounterShip, other: EncounterShip, water: Water, kind: str,

@@ -71,13 +71,15 @@ def simplified_estimate(steady, speed_base: float, speed_passing: float, froude_
                         length: float) -> SimplifiedEstimate | None:
     """Eq 21-27 for the base ship whose steady squat is ``steady`` (a SquatResult).
 
-    Returns ``None`` when the formulae cannot be applied (base ship stopped, either ship
-    supercritical).
+    Returns ``None`` when the formulae cannot be applied (base ship stopped or nearly so,
+    either ship supercritical).
     """
-    if speed_base <= 0.0 or froude_base >= 1.0 or froude_passing >= 1.0:
-        return None
+    if not speed_base ** 2 > 0.0 or froude_base >= 1.0 or froude_passing >= 1.0:
+        return None  # stopped (or so slow that U^2 underflows), or supercritical
     eta = scaled_separation(separation, froude_passing, length)
     factor = speed_factor(froude_base, froude_passing, speed_base, speed_passing)
+    if not math.isfinite(factor):
+        return None  # the base ship nearly stopped beside a moving one
     eps_l, eps_b, eps_s = factor * f_lcf(eta), factor * f_bow(eta), factor * f_stern(eta)
     notes = []
     ratio = separation / length

@@ -263,7 +263,9 @@ def squat_result(hull, water, speed, froude, regime, sink, trim, force, moment, 
     coefficient = None
     if regime == "subcritical" and froude ** 2 > 0.0:
         volume, length = hull.hydrostatics.displacement_m3, hull.submerged_length_m
-        coefficient = sink * length ** 2 / (volume * froude ** 2 / math.sqrt(1.0 - froude ** 2))
+        denominator = volume * froude ** 2 / math.sqrt(1.0 - froude ** 2)
+        if denominator > 0.0:  # not at speeds so low that Fh^2 underflows
+            coefficient = sink * length ** 2 / denominator
     return SquatResult(
         speed_m_s=speed, depth_m=water.depth_m, depth_froude=froude, regime=regime,
         channel=water.channel.kind, sinkage_lcf_m=sink, trim_rad=trim, bow_sinkage_m=bow,

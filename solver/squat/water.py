@@ -16,9 +16,21 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.constants import (
+    DENSITY_RANGE_KG_M3,
+    GRAVITY_M_S2,
+    GRAVITY_RANGE_M_S2,
+    MAX_LENGTH_M,
+    MIN_LENGTH_M,
+    SEAWATER_DENSITY_KG_M3,
+)
 from solver.errors import InputError
-from solver.validation import positive
+from solver.validation import in_range
+
+
+def length(value, name: str) -> float:
+    """A width or depth, m, within the solver's limits."""
+    return in_range(value, name, MIN_LENGTH_M, MAX_LENGTH_M, unit=" m")
 
 
 @dataclass(frozen=True)
@@ -42,7 +54,7 @@ class Canal:
     kind: str = field(default="canal", init=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "width_m", positive(self.width_m, "channel.width_m"))
+        object.__setattr__(self, "width_m", length(self.width_m, "channel.width_m"))
 
 
 @dataclass(frozen=True)
@@ -62,9 +74,9 @@ class DredgedChannel:
     kind: str = field(default="dredged", init=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "width_m", positive(self.width_m, "channel.width_m"))
+        object.__setattr__(self, "width_m", length(self.width_m, "channel.width_m"))
         object.__setattr__(self, "outer_depth_m",
-                           positive(self.outer_depth_m, "channel.outer_depth_m"))
+                           length(self.outer_depth_m, "channel.outer_depth_m"))
 
 
 Channel = OpenWater | Canal | DredgedChannel
@@ -91,11 +103,13 @@ class Water:
     gravity_m_s2: float = GRAVITY_M_S2
 
     def __post_init__(self):
-        object.__setattr__(self, "depth_m", positive(self.depth_m, "water.depth_m"))
+        object.__setattr__(self, "depth_m", length(self.depth_m, "water.depth_m"))
         object.__setattr__(self, "density_kg_m3",
-                           positive(self.density_kg_m3, "water.density_kg_m3"))
+                           in_range(self.density_kg_m3, "water.density_kg_m3",
+                                    *DENSITY_RANGE_KG_M3, unit=" kg/m^3"))
         object.__setattr__(self, "gravity_m_s2",
-                           positive(self.gravity_m_s2, "water.gravity_m_s2"))
+                           in_range(self.gravity_m_s2, "water.gravity_m_s2",
+                                    *GRAVITY_RANGE_M_S2, unit=" m/s^2"))
         if not isinstance(self.channel, OpenWater | Canal | DredgedChannel):
             raise InputError("water.channel", "must be open water, a canal or a dredged channel")
         if isinstance(self.channel, DredgedChannel) and \

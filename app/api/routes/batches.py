@@ -17,6 +17,7 @@ from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.batch import BatchOut, BatchSubmittedOut
 from app.schemas.encounter import ENCOUNTER_EXAMPLE
+from app.schemas.units import Clearance
 from app.services.batches import (
     CSV_INPUT_COLUMNS,
     MAX_CASES,
@@ -160,9 +161,9 @@ def _submit(request: Request, body: bytes, media: str, charset: str | None,
              responses={415: {"model": ErrorResponse, "description": "Neither JSON nor CSV."}})
 async def post_batch(request: Request,
                      principal: Annotated[Principal, Depends(require_scope("compute"))],
-                     required_ukc_m: Annotated[float | None, Query(
-                         ge=0.0, le=100.0, description="Default required keel clearance of "
-                         "the cases that give none, m.")] = None) -> Response:
+                     required_ukc_m: Annotated[Clearance | None, Query(
+                         description="Default required keel clearance of the cases that "
+                         "give none, m.")] = None) -> Response:
     body = await request.body()
     media, charset = _media_type(request)
     answer = await run_in_threadpool(_submit, request, body, media, charset, required_ukc_m,

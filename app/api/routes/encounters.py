@@ -1,6 +1,5 @@
 """``/v1/encounters``: two ships passing, solved once and stored."""
 
-from datetime import datetime
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
@@ -13,6 +12,7 @@ from app.db import repository
 from app.db.engine import session_scope
 from app.schemas.base import ERROR_RESPONSES
 from app.schemas.encounter import EncounterRequest, EncounterResponse
+from app.schemas.units import Timestamp
 from app.services.encounter_store import encounter_through_cache, stored_encounter
 from app.services.encounters import histories_csv
 from app.services.plots import FORMATS, encounter_figure, render
@@ -46,7 +46,11 @@ def list_encounters(session: Annotated[Session, Depends(get_session)],
                     offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                     ship: Annotated[str | None, Query(max_length=200, description=
                                                       "Ship name (either ship).")] = None,
-                    since: datetime | None = None, until: datetime | None = None) -> dict:
+                    since: Annotated[Timestamp | None, Query(
+                        description="Stored at or after this date or time.")] = None,
+                    until: Annotated[Timestamp | None, Query(
+                        description="Stored before this date or time.")] = None,
+                    ) -> dict:
     rows, total = repository.list_encounters(session, limit=limit, offset=offset, ship=ship,
                                              since=since, until=until)
     return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(), "kind": r.kind,

@@ -5,11 +5,12 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, HTTPException, Query
+from fastapi import APIRouter, Depends, HTTPException, Path, Query
 
 from app.api.deps import require_scope
 from app.schemas.base import ERROR_RESPONSES
 from app.schemas.panel_case import PanelCaseListOut, PanelCaseRequestOut
+from app.schemas.units import Speed
 from app.services.panel_cases import (
     DEFAULT_WAVELENGTHS,
     MAX_WAVELENGTHS,
@@ -17,6 +18,7 @@ from app.services.panel_cases import (
     case_request,
     list_cases,
 )
+from solver.panel.cases import WAVE_CASES
 
 router = APIRouter(prefix="/v1", tags=["panel cases"], responses=ERROR_RESPONSES)
 
@@ -42,9 +44,9 @@ def read_panel_cases() -> dict:
             summary="A bundled wave case and the panel-run body that reruns it",
             description=CASE_DESCRIPTION, dependencies=[Depends(require_scope("read"))])
 def read_panel_case(
-        name: str,
-        speed_kn: Annotated[float | None, Query(
-            ge=0.0, le=60.0, allow_inf_nan=False,
+        name: Annotated[str, Path(examples=list(WAVE_CASES)[:1],
+                                  description="A bundled case (GET /v1/panel-cases).")],
+        speed_kn: Annotated[Speed | None, Query(
             description="Forward speed, knots (default: the paper's; 0 for its zero-speed "
             "comparison).")] = None,
         n_wavelengths: Annotated[int, Query(

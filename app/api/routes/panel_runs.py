@@ -16,11 +16,13 @@ from app.jobs.queue import get_queue
 from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.panel_run import (
+    MAX_FREQUENCIES,
     PANEL_ENCOUNTER_EXAMPLE,
     PANEL_WAVES_EXAMPLE,
     PanelRunOut,
     PanelRunRequest,
 )
+from app.schemas.units import Angle
 from app.services.encounters import histories_csv
 from app.services.panel_runs import JOB_KIND, panel_run_out, submit_panel_run
 from app.services.panel_waves import pattern_view, rao_csv
@@ -167,10 +169,11 @@ def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
 def plot_panel_run_waves(
         run_id: str, fmt: Literal["png", "svg"],
         session: Annotated[Session, Depends(get_session)],
-        heading_deg: Annotated[float | None, Query(
+        heading_deg: Annotated[Angle | None, Query(
             description="One of the run's headings_deg (default: the first).")] = None,
-        index: Annotated[int, Query(ge=0, description="Position of the wave frequency in the "
-                                    "summary's omega_rad_s.")] = 0) -> Response:
+        index: Annotated[int, Query(ge=0, le=MAX_FREQUENCIES, description="Position of the "
+                                    "wave frequency in the summary's omega_rad_s.")] = 0
+        ) -> Response:
     result = _done(_load(session, run_id))
     if result.get("problem") != "waves" or not result.get("wave_pattern"):
         reason = "only wave runs have a wave pattern" if result.get("problem") != "waves" \
