@@ -42,3 +42,7 @@ DENSITY_RANGE_KG_M3 = (100.0, 5000.0)
 
 GRAVITY_RANGE_M_S2 = (0.1, 100.0)
 """Accelerations of gravity the solver accepts, m/s^2."""
+
+FREQUENCY_RANGE_RAD_S = (1.0e-3, 1.0e3)
+"""Wave frequencies the panel solver accepts, rad/s (wavelengths of 60 micrometres to
+60,000 km in deep water)."""

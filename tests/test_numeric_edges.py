@@ -153,13 +153,13 @@ def example_components(schema: dict, value, path: tuple = ()):
 
 
 def numeric_leaves(schema: dict, value, path: tuple = (), key: str = ":"):
-    """``(path, key, is_integer)`` of every number in ``value`` (``key`` as in
+    """``(path, key, schema)`` of every number in ``value`` (``key`` as in
     :func:`numeric_schema_paths`; list entries: the first and the last)."""
     for member, name in schema_for(schema, value):
         here = f"{name}:" if name else key  # a component crossed: its own path starts
         if is_numeric(member) and isinstance(value, int | float) and not isinstance(value,
                                                                                      bool):
-            yield path, here, member.get("type") == "integer"
+            yield path, here, member
             return
         if isinstance(value, dict):
             for field, sub in value.items():
@@ -238,18 +238,18 @@ def fill_path(route: str, operation: dict) -> str:
 
 
 def body_cases():
-    """``(id, method, url, body, path, is_integer)``: one numeric leaf of one example, each
+    """``(id, method, url, body, path, schema)``: one numeric leaf of one example, each
     leaf (by its schema path) once per operation."""
     out = []
     for route, method, operation, media in json_operations():
         seen = set()
         for body in bodies(media):
-            for path, key, integer in numeric_leaves(media["schema"], body):
+            for path, key, leaf in numeric_leaves(media["schema"], body):
                 if key in seen:
                     continue
                 seen.add(key)
                 out.append((f"{method.upper()} {route} {text_path(path)}", method,
-                            fill_path(route, operation), body, path, integer))
+                            fill_path(route, operation), body, path, leaf))
     return out
 
 
@@ -331,6 +331,21 @@ def check_answer(response, method: str, url: str, what: str) -> None:
                                  what)
 
 
+def bounds(schema: dict) -> list:
+    """The extreme values a numeric schema accepts (its declared range's ends)."""
+    out = []
+    for key, step in (("minimum", 0), ("maximum", 0), ("exclusiveMinimum", 1),
+                      ("exclusiveMaximum", -1)):
+        if key in schema:
+            value = schema[key]
+            if schema["type"] == "integer":
+                out.append(int(value) + step)
+            else:
+                out.append(math.nextafter(value, math.copysign(math.inf, step))
+                           if step else float(value))
+    return out
+
+
 def send(method: str, url: str, body) -> object:
     text = json.dumps(body)  # NaN and Infinity as Python's (and FastAPI's) JSON reader reads them
     return client().request(method.upper(), url, content=text,
@@ -360,8 +375,9 @@ def test_every_numeric_field_is_reached():
 
 @pytest.mark.parametrize("case", BODY_CASES, ids=[c[0] for c in BODY_CASES])
 def test_edge_values_in_bodies(case):
-    what, method, url, body, path, integer = case
-    for value in EDGE_INTS + EDGE_FLOATS if integer else EDGE_FLOATS:
+    what, method, url, body, path, leaf = case
+    edges = EDGE_INTS + EDGE_FLOATS if leaf["type"] == "integer" else EDGE_FLOATS
+    for value in (*edges, *bounds(leaf)):
         check_answer(send(method, url, put(body, path, value)), method, url, f"{what}={value}")
 
 
@@ -387,8 +403,35 @@ NUMBERS = st.one_of(
           suppress_health_check=[HealthCheck.too_slow])
 @given(case=st.sampled_from(BODY_CASES), value=NUMBERS)
 def test_drawn_numbers_in_bodies(case, value):
-    what, method, url, body, path, _integer = case
+    what, method, url, body, path, _leaf = case
     check_answer(send(method, url, put(body, path, value)), method, url, f"{what}={value!r}")
+
+
+def test_batch_cases_at_the_range_ends_are_solved_or_refused_never_failed():
+    """Every encounter case with one number at an end of its range, run as a batch job runs
+    it: each case done (finite numbers) or invalid (a field named), none failed."""
+    from app.db.engine import session_scope
+    from app.schemas.batch import BatchResultOut
+    from app.services.batches import parse_batch_json, run_batch_cases
+    from app.services.encounter_store import encounter_through_cache
+
+    cases = [put(body, path, value) for what, _m, _u, body, path, leaf in BODY_CASES
+             if what.startswith("POST /v1/encounters ") for value in bounds(leaf)]
+    batch = parse_batch_json(json.dumps({"cases": cases}).encode(), None)
+    engine = client().app.state.engine
+
+    def solve(request):
+        answer, created = encounter_through_cache(lambda: session_scope(engine), request)
+        return answer, not created
+
+    result = run_batch_cases(batch.payload(), solve)
+    assert result["summary"]["failed"] == 0, [r for r in result["cases"]
+                                              if r["status"] == "failed"]
+    assert result["summary"]["done"] > 0
+    assert all(r["field"] for r in result["cases"] if r["status"] == "invalid")
+    check_numbers_against_schema(BatchResultOut.model_json_schema(), result, "batch")
+    for row in result["cases"]:
+        assert all(math.isfinite(v) for v in row.values() if isinstance(v, float)), row
 
 
 # ---------------------------------------------------------------- since / until

@@ -112,7 +112,7 @@ Radius = quantity("m", ge=0.01, le=MAX_LENGTH_M, what="Radius of gyration")
 Angle = quantity("deg", ge=-360.0, le=360.0, what="Angle")
 Frequency = quantity("rad/s", ge=MIN_FREQUENCY_RAD_S, le=MAX_FREQUENCY_RAD_S,
                      what="Wave frequency")
-WavelengthRatio = quantity("-", ge=0.01, le=20.0, what="Wavelength over Lpp")
+WavelengthRatio = quantity("-", ge=0.1, le=20.0, what="Wavelength over Lpp")
 
 _EPOCH = re.compile(r"\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*")
 

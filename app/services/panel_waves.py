@@ -82,6 +82,22 @@ def _name(spec, index: int) -> str:
     return "".join(c if c.isalnum() else "_" for c in label).strip("_") or f"ship{index}"
 
 
+def check_mass_properties(spec, hull, field: str) -> None:
+    """Refuse a centre of gravity off the hull's length, or a radius of gyration longer than
+    the ship (``PhysicsError`` naming the field): no solver run could make sense of them."""
+    if spec.lcg_m is not None and not hull.x_aft_m <= spec.lcg_m <= hull.x_fwd_m:
+        raise PhysicsError(f"{field}.lcg_m", f"the centre of gravity ({spec.lcg_m:g} m from the "
+                           f"AP) must lie on the hull, between {hull.x_aft_m:.3g} and "
+                           f"{hull.x_fwd_m:.3g} m")
+    if spec.radii_of_gyration is not None:
+        length = hull.submerged_length_m
+        for axis, radius in spec.radii_of_gyration.model_dump().items():
+            if radius > length:
+                raise PhysicsError(f"{field}.radii_of_gyration.{axis}",
+                                   f"a radius of gyration of {radius:g} m is longer than the "
+                                   f"ship ({length:.3g} m): no mass distribution gives it")
+
+
 def build_wave_ships(request: PanelWavesRequest):
     """Hulls, placed meshes, reference points (the centres of gravity) and warnings."""
     from solver.panel.motions import RigidBody
@@ -102,6 +118,8 @@ def build_wave_ships(request: PanelWavesRequest):
             raise PhysicsError("separation_m", f"the ships overlap or touch: "
                                f"{request.separation_m:g} m between the centrelines is not "
                                f"more than the half-beams together ({half_beams:.2f} m)")
+    for i, (spec, hull) in enumerate(zip(request.ships, hulls, strict=True)):
+        check_mass_properties(spec, hull, f"ships[{i}]")
     meshes, bodies, refs = [], [], []
     for i, (spec, hull) in enumerate(zip(request.ships, hulls, strict=True)):
         mesh = hull_mesh(hull, request.mesh.panels_length, request.mesh.panels_girth,

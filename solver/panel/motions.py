@@ -79,11 +79,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.constants import GRAVITY_M_S2, MAX_LENGTH_M, SEAWATER_DENSITY_KG_M3
 from solver.errors import InputError, PhysicsError
 from solver.panel.coefficients import WaveCoefficients
 from solver.panel.mesh import RIGID_BODY_DOFS, PanelMesh
-from solver.validation import finite_vector, non_negative, positive
+from solver.validation import finite_vector, non_negative, positive, vector_in_range
 
 _ROLL = RIGID_BODY_DOFS.index("roll")
 _SINGULAR = 1e-12  # smallest singular value / largest of the equilibrated impedance
@@ -140,6 +140,9 @@ class RigidBody:
         negative = np.flatnonzero(self.radii_of_gyration_m < 0.0)
         if negative.size:
             raise InputError(f"radii_of_gyration_m[{negative[0]}]", "must not be negative")
+        for field in ("center_of_gravity_m", "radii_of_gyration_m", "reference_point_m"):
+            vector_in_range(getattr(self, field), field, -MAX_LENGTH_M, MAX_LENGTH_M,
+                            unit=" m")
         object.__setattr__(self, "name", str(self.name))
         tensor = self.inertia_tensor_kg_m2
         lowest = float(np.linalg.eigvalsh(tensor).min())

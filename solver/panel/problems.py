@@ -120,7 +120,7 @@ from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse import diags
 from scipy.special import hankel1e, kve
 
-from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.constants import FREQUENCY_RANGE_RAD_S, GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.errors import InputError
 from solver.panel.coefficients import WaveCoefficients
 from solver.panel.forward import (
@@ -1166,6 +1166,12 @@ def _frequencies(omegas) -> np.ndarray:
         raise InputError("omegas", "must be numbers, rad/s") from exc
     if omega.size == 0 or not np.isfinite(omega).all() or (omega <= 0.0).any():
         raise InputError("omegas", "must be one or more positive frequencies, rad/s")
+    low, high = FREQUENCY_RANGE_RAD_S
+    outside = np.flatnonzero((omega < low) | (omega > high))
+    if outside.size:
+        raise InputError(f"omegas[{outside[0]}]", f"must lie in [{low:g}, {high:g}] rad/s (got "
+                         f"{omega[outside[0]]:g}): wavelengths from centimetres to "
+                         "thousands of kilometres")
     omega = np.sort(omega)
     if (np.diff(omega) <= 0.0).any():
         raise InputError("omegas", "must be distinct")
