@@ -434,6 +434,53 @@ def test_batch_cases_at_the_range_ends_are_solved_or_refused_never_failed():
         assert all(math.isfinite(v) for v in row.values() if isinstance(v, float)), row
 
 
+def test_a_result_that_is_not_finite_is_a_422_naming_where(monkeypatch):
+    """Should the theory break down inside the declared ranges, the answer is refused, not
+    sent with nulls (nor stored)."""
+    import dataclasses
+
+    from app.services import squat as squat_service
+    from app.services.finite import ensure_finite
+    from solver.errors import NotFiniteError
+
+    solve = squat_service.steady_squat
+
+    def broken(*args, **kwargs):
+        return dataclasses.replace(solve(*args, **kwargs), sinkage_lcf_m=float("nan"))
+
+    monkeypatch.setattr(squat_service, "steady_squat", broken)
+    body = {"ship": {"hull": {"library": "wigley"}, "speed_kn": 10.0}, "water": {"depth_m": 10.0}}
+    response = client().post("/v1/squat", json=body)
+    assert response.status_code == 422, response.text
+    detail = response.json()["detail"][0]
+    assert detail["type"] == "not_finite" and detail["field"] == "result.sinkage_lcf_m"
+    with pytest.raises(NotFiniteError) as info:
+        ensure_finite({"ships": [{"history": np.array([1.0, np.inf])}]}, field="ship.speed_kn")
+    assert info.value.field == "ship.speed_kn" and "result.ships[0].history[1]" in \
+        info.value.reason
+    assert ensure_finite({"a": [1.0, None, 2]}) == {"a": [1.0, None, 2]}
+
+
+@pytest.mark.parametrize("column", ["ship_speed_kn", "other_speed_kn", "separation_m",
+                                    "depth_m", "ship_scale", "required_ukc_m"])
+def test_edge_values_in_batch_csv_cells(column):
+    header = ("ship_name,ship_hull,ship_speed_kn,other_name,other_hull,other_speed_kn,kind,"
+              "separation_m,depth_m,ship_scale,required_ukc_m")
+    cells = {"ship_speed_kn": "8", "other_speed_kn": "6", "separation_m": "60",
+             "depth_m": "10", "ship_scale": "1", "required_ukc_m": "1"}
+    rows = []
+    for value in ("1e308", "-1e308", "1e-320", "0", "-1", "nan", "inf", "-inf"):
+        row = {**cells, column: value}
+        rows.append(f"A,wigley,{row['ship_speed_kn']},B,wigley,{row['other_speed_kn']},"
+                    f"head_on,{row['separation_m']},{row['depth_m']},{row['ship_scale']},"
+                    f"{row['required_ukc_m']}")
+    response = client().post("/v1/batches", content="\n".join([header, *rows]) + "\n",
+                             headers={"content-type": "text/csv"})
+    check_answer(response, "post", "/v1/batches", f"CSV {column}")
+    assert response.status_code == 202, response.text
+    assert all(r["field"] for r in response.json()["invalid_rows"])
+
+
 # ---------------------------------------------------------------- since / until
 @pytest.mark.parametrize("value", ["2026-12-21", "2026-12-21T10:00:00",
                                    "2026-12-21T10:00:00Z", "2026-12-21T10:00:00+02:00"])
