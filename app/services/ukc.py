@@ -87,8 +87,11 @@ def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[
     if water_spec.charted_depth_m is not None and water_spec.water_level_m is None \
             and depth_m is None:
         defaults.append("water.water_level_m: 0 m (chart datum)")
-    water = build_water(WaterSpec(depth_m=depth, density_kg_m3=water_spec.density_kg_m3,
-                                  channel=water_spec.channel))
+    # a derived depth (charted + tide) is checked by the solver's Water, not by the request
+    # schema's range of a given depth (which would make it a 500)
+    water = build_water(WaterSpec.model_construct(depth_m=depth,
+                                                  density_kg_m3=water_spec.density_kg_m3,
+                                                  channel=water_spec.channel))
     if s.draft_fwd_m is None or s.draft_aft_m is None:
         which = [n for n in ("draft_fwd_m", "draft_aft_m") if getattr(s, n) is None]
         defaults.append(f"ship.{' and ship.'.join(which)}: the hull description's own")
