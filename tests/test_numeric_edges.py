@@ -364,13 +364,7 @@ def test_discovery_finds_every_request_model():
 OPERATIONS = [(f"{method.upper()} {route}", media) for route, method, _o, media
               in json_operations()]
 
-KNOWN_GAPS = {
-    "reached POST /v1/ukc-checks": "the UKC check's request models (app/schemas/ukc.py) have "
-    "no examples reaching every numeric field",
-    "reached POST /v1/transits": "the transit request models (app/schemas/transit.py) have no "
-    "examples reaching every numeric field",
-    "POST /v1/transits ship.speed_kn": "a transit at 1e-320 kn: OverflowError (int of an "
-    "infinite time) in solver/ukc/transit.py tidal_window",
+KNOWN_GAPS: dict[str, str] = {
 }
 """Gaps found in code this module does not own, each to be fixed there (a fix makes the strict
 xfail pass, failing the run: then remove its entry)."""

@@ -128,9 +128,67 @@ TRANSIT_EXAMPLE = {
 }
 
 
+TRANSIT_EXAMPLE_WAYPOINTS = {
+    "ship": {"name": "Bulk carrier", "hull": {"library": "gourlay_bulk_carrier"},
+             "speed_kn": 9.0, "draft_fwd_m": 11.0, "draft_aft_m": 11.0, "gm_m": 2.0},
+    "route": {"points": [
+        {"name": "Pilot station", "lat_deg": 51.40, "lon_deg": 3.00, "charted_depth_m": 16.0,
+         "speed_kn": 10.0, "heading_deg": 90.0,
+         "waves": {"significant_height_m": 1.2, "peak_period_s": 8.0, "direction_deg": 270.0}},
+        {"name": "Sill", "lat_deg": 51.40, "lon_deg": 3.10, "charted_depth_m": 13.5,
+         "speed_kn": 8.0},
+        {"name": "Harbour entrance", "lat_deg": 51.45, "lon_deg": 3.10,
+         "charted_depth_m": 14.0}]},
+    "water_level": {"series": [{"time": "2026-12-26T00:00:00Z", "water_level_m": 1.0},
+                               {"time": "2026-12-26T06:00:00Z", "water_level_m": 3.5},
+                               {"time": "2026-12-26T12:00:00Z", "water_level_m": 0.8}],
+                    "residual_m": -0.2},
+    "density_kg_m3": 1018.0, "nautical_bottom_offset_m": 0.2,
+    "waves": {"significant_height_m": 0.5, "peak_period_s": 6.0, "direction_deg": 250.0},
+    "heel": {"angle_deg": 0.5},
+    "allowances_m": {"survey": 0.2},
+    "policy": {"net_ukc_m": 0.5, "wave_exceedance_probability": 0.01, "exposure_s": 1200.0},
+    "methods": {"squat": "slender_body", "motions": "fast"},
+    "departure": "2026-12-26T04:00:00Z",
+}
+
+
+TRANSIT_EXAMPLE_CHANNELS = {
+    "ship": {"name": "Tanker", "hull": {"library": "series60_cb080", "scale": 1.6},
+             "speed_kn": 8.0, "draft_fwd_m": 10.9, "draft_aft_m": 11.2, "heading_deg": 0.0,
+             "draft_density_kg_m3": 1025.0, "kg_m": 9.0, "bilge_radius_m": 2.5,
+             "roll_radius_m": 11.0, "pitch_radius_m": 48.0, "roll_damping_fraction": 0.1,
+             "draft_uncertainty_m": 0.05},
+    "route": {"points": [
+        {"chainage_m": 0.0, "charted_depth_m": 14.0,
+         "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 8.0}},
+        {"chainage_m": 6000.0, "charted_depth_m": 13.5,
+         "channel": {"kind": "canal", "width_m": 500.0}},
+        {"chainage_m": 9000.0, "charted_depth_m": 14.0}]},
+    "water_level": {"constituents": [{"name": "M2", "amplitude_m": 1.2, "phase_deg": 10.0}],
+                    "mean_level_m": 1.5, "latitude_deg": 53.0},
+    "waves": {"components": [
+        {"significant_height_m": 0.6, "peak_period_s": 10.0, "direction_deg": 180.0,
+         "spectrum": "jonswap", "gamma": 3.3}], "gamma": 3.3},
+    "heel": {"turn_radius_m": 2000.0, "wind_speed_m_s": 12.0, "wind_direction_deg": 90.0,
+             "lateral_area_m2": 2500.0, "wind_lever_m": 10.0},
+    "policy": {"net_ukc_m": 0.5, "gross_ukc_ratio": 1.1},
+    "window": {"from": "2026-12-26T00:00:00Z", "to": "2026-12-26T12:00:00Z", "step_s": 1800},
+}
+
+TRANSIT_EXAMPLE_RATE_OF_TURN = {
+    **TRANSIT_EXAMPLE_WAYPOINTS, "heel": {"rate_of_turn_deg_min": 15.0},
+    "route": {"points": [
+        {"chainage_m": 0.0, "charted_depth_m": 12.0,
+         "channel": {"kind": "canal", "width_m": 180.0}},
+        {"chainage_m": 3000.0, "charted_depth_m": 12.0,
+         "channel": {"kind": "canal", "width_m": 180.0}}]}}
+
+
 class TransitRequest(RequestModel):
-    model_config = {**RequestModel.model_config,
-                    "json_schema_extra": {"examples": [TRANSIT_EXAMPLE]}}
+    model_config = {**RequestModel.model_config, "json_schema_extra": {"examples": [
+        TRANSIT_EXAMPLE, TRANSIT_EXAMPLE_WAYPOINTS, TRANSIT_EXAMPLE_CHANNELS,
+        TRANSIT_EXAMPLE_RATE_OF_TURN]}}
 
     ship: UkcShipSpec
     route: RouteSpec

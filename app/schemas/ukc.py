@@ -132,7 +132,7 @@ class HeelSpec(RequestModel):
     angle_deg: float | None = bounded(0.0, 30.0, default=None, description="A given heel, deg.")
     turn_radius_m: float | None = bounded(10.0, 1e5, default=None, description=(
         "Radius of a steady turn, m."))
-    rate_of_turn_deg_min: float | None = bounded(0.0, 600.0, low_open=True, default=None,
+    rate_of_turn_deg_min: float | None = bounded(0.01, 600.0, default=None,
                                                  description="Rate of turn, deg/min.")
     wind_speed_m_s: float | None = bounded(0.0, 80.0, default=None, description=(
         "True wind speed, m/s."))
@@ -166,7 +166,7 @@ class PolicySpec(RequestModel):
     rule: Literal["max", "min"] = Field("max", description="With both: the larger or smaller.")
     gross_ukc_ratio: float | None = bounded(1.0, 3.0, default=None, description=(
         "Least depth over static draft, h/T."))
-    wave_exceedance_probability: float | None = bounded(0.0, 1.0, low_open=True, default=None,
+    wave_exceedance_probability: float | None = bounded(1e-9, 0.5, default=None,
                                                         description="The wave allowance "
                                                         "exceeded with this probability in "
                                                         "the exposure (absent: most probable "
@@ -221,9 +221,47 @@ UKC_CHECK_EXAMPLE = {
 }
 
 
+UKC_CHECK_EXAMPLE_DETAILED = {
+    "ship": {"name": "Loaded tanker", "hull": {"library": "series60_cb080", "scale": 1.6},
+             "speed_kn": 8.0, "track_offset_m": -60.0, "draft_fwd_m": 10.9, "draft_aft_m": 11.2,
+             "heading_deg": 90.0, "draft_density_kg_m3": 1025.0, "kg_m": 9.0,
+             "bilge_radius_m": 2.5, "roll_radius_m": 11.0, "pitch_radius_m": 48.0,
+             "roll_damping_fraction": 0.1, "draft_uncertainty_m": 0.05},
+    "water": {"depth_m": 15.0, "density_kg_m3": 1020.0, "nautical_bottom_offset_m": 0.3,
+              "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 9.0}},
+    "waves": {"components": [
+        {"significant_height_m": 0.8, "peak_period_s": 11.0, "direction_deg": 200.0,
+         "spectrum": "jonswap", "gamma": 5.0},
+        {"significant_height_m": 0.6, "peak_period_s": 5.0, "direction_deg": 120.0,
+         "spectrum": "pierson_moskowitz"}]},
+    "heel": {"angle_deg": 0.5, "rate_of_turn_deg_min": 20.0, "wind_speed_m_s": 15.0,
+             "wind_direction_deg": 180.0, "lateral_area_m2": 3000.0, "wind_lever_m": 12.0},
+    "other": {"name": "Inbound box ship", "hull": {"library": "gourlay_containership"},
+              "speed_kn": 9.0, "track_offset_m": 0.0},
+    "separation_m": 120.0, "kind": "head_on",
+    "allowances_m": {"survey": 0.2},
+    "policy": {"net_ukc_m": 0.6, "net_ukc_percent_of_draft": 8.0, "rule": "min",
+               "gross_ukc_ratio": 1.1, "wave_exceedance_probability": 0.001,
+               "exposure_s": 2400.0},
+    "methods": {"squat": "envelope", "motions": "fast"},
+}
+
+UKC_CHECK_EXAMPLE_TURN = {
+    "ship": {"hull": {"particulars": {"lpp_m": 180.0, "beam_m": 30.0, "draft_m": 10.5,
+                                      "block_coefficient": 0.78}},
+             "speed_kn": 7.5, "gm_m": 2.2},
+    "water": {"charted_depth_m": 12.0, "water_level_m": 0.4,
+              "channel": {"kind": "canal", "width_m": 400.0}},
+    "waves": {"significant_height_m": 1.2, "peak_period_s": 7.0, "direction_deg": 20.0,
+              "spectrum": "jonswap", "gamma": 3.3},
+    "heel": {"turn_radius_m": 900.0},
+    "policy": {"preset": "net_10_percent"},
+}
+
+
 class UkcCheckRequest(RequestModel):
-    model_config = {**RequestModel.model_config,
-                    "json_schema_extra": {"examples": [UKC_CHECK_EXAMPLE]}}
+    model_config = {**RequestModel.model_config, "json_schema_extra": {"examples": [
+        UKC_CHECK_EXAMPLE, UKC_CHECK_EXAMPLE_DETAILED, UKC_CHECK_EXAMPLE_TURN]}}
 
     ship: UkcShipSpec
     water: UkcWaterSpec

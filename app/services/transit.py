@@ -17,10 +17,11 @@ from app.services.canonical import canonical_hull, request_hash, rounded
 from app.services.ships import NotFound, resolve_stored_ships
 from app.services.squat import build_channel
 from app.services.ukc import build_case, sea_state
-from solver.constants import knots_to_m_s
+from solver.constants import knots_to_m_s, m_s_to_knots
 from solver.errors import InputError
 from solver.ukc.tide import Constituent, HarmonicTide, WaterLevelSeries
 from solver.ukc.transit import (
+    MIN_LEG_SPEED_M_S,
     RoutePoint,
     Transit,
     evaluate_departure,
@@ -70,6 +71,10 @@ def build_transit(request: TransitRequest) -> Transit:
         if getattr(channel, "outer_depth_m", 0.0) >= p.charted_depth_m:
             raise InputError(f"route.points[{i}].channel.outer_depth_m", "the charted depth "
                              "beside the trench must be less than the trench's")
+        if knots_to_m_s(speed) < MIN_LEG_SPEED_M_S and i < len(points) - 1:
+            field = f"route.points[{i}].speed_kn" if p.speed_kn is not None else "ship.speed_kn"
+            raise InputError(field, f"a leg needs a speed of at least "
+                             f"{m_s_to_knots(MIN_LEG_SPEED_M_S):.2f} kn to be sailed")
         sea = None
         if waves is not None and any(c.significant_height_m > 0 for c in waves.all_components()):
             sea = sea_state(waves, p.charted_depth_m)

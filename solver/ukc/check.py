@@ -383,6 +383,9 @@ def heel_term(case: UkcCase, hull: SectionHull, speed: float, water: Water,
         if radius is None and h.rate_of_turn_deg_min is not None:
             rate = positive(h.rate_of_turn_deg_min, "heel.rate_of_turn_deg_min")
             radius = speed / math.radians(rate / 60.0) if speed > 0 else math.inf
+            if not radius >= 1.0:
+                raise PhysicsError("heel.rate_of_turn_deg_min", f"at {rate:g} deg/min and this "
+                                   f"speed the turn radius would be {radius:.3g} m")
         if radius is not None and math.isfinite(radius):
             phi += heel_in_turn_rad(speed, radius, kg, kb, gm, water.gravity_m_s2)
             methods.append("steady turn")

@@ -68,8 +68,8 @@ class Policy:
         if self.gross_ukc_ratio is not None and not (1.0 <= self.gross_ukc_ratio <= 3.0):
             raise InputError("policy.gross_ukc_ratio", "must lie in 1-3 (depth over draft)")
         p = self.wave_exceedance_probability
-        if p is not None and not (0.0 < p < 1.0):
-            raise InputError("policy.wave_exceedance_probability", "must lie in (0, 1)")
+        if p is not None and not (1e-9 <= p <= 0.5):
+            raise InputError("policy.wave_exceedance_probability", "must lie in 1e-9..0.5")
         if not (math.isfinite(self.exposure_s) and self.exposure_s > 0.0):
             raise InputError("policy.exposure_s", "must be a positive time, s")
 

@@ -19,12 +19,15 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from solver.constants import m_s_to_knots
 from solver.errors import InputError, PhysicsError
 from solver.squat import DredgedChannel, OpenWater
 from solver.ukc.check import UkcCase, UkcResult, check_ukc
 from solver.validation import finite_number, positive
 
 DEPTH_NODES = 3
+MIN_LEG_SPEED_M_S = 0.1
+"""Slowest leg speed of a transit, m/s (0.19 kn): slower, the passage has no useful time."""
 MAX_EVALUATIONS = 5_000_000
 """Largest departures x route points of one window."""
 
@@ -79,7 +82,9 @@ class Transit:
                              "chainages must increase along the route (the legs must join "
                              "end to end)")
         for i, p in enumerate(self.points[:-1]):
-            positive(p.speed_m_s, f"route.points[{i}].speed_kn")
+            if not positive(p.speed_m_s, f"route.points[{i}].speed_kn") >= MIN_LEG_SPEED_M_S:
+                raise InputError(f"route.points[{i}].speed_kn", "a leg needs a speed of at "
+                                 f"least {m_s_to_knots(MIN_LEG_SPEED_M_S):.2f} kn to be sailed")
 
     @property
     def arrival_offsets_s(self) -> np.ndarray:
