@@ -12,11 +12,10 @@ flattened frequency-direction list, so that the figures can be read against the 
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 
 import numpy as np
+from timing import timings
 
 from solver.seakeeping import (
     MotionShip,
@@ -26,18 +25,6 @@ from solver.seakeeping import (
     closed_form_raos,
     keel_motion,
 )
-
-
-def timings(fn, repeat: int) -> tuple[float, float]:
-    """(min, median) seconds of ``repeat`` calls after two warm-up calls."""
-    fn()
-    fn()
-    out = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return min(out), statistics.median(out)
 
 
 def main() -> None:

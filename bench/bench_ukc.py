@@ -12,11 +12,10 @@ Targets of issue 15: point check with waves <= 5 ms, max_speed <= 50 ms, the win
 
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 
 import numpy as np
+from timing import timings
 
 from solver.constants import KNOT_M_S
 from solver.hull import library_hull
@@ -27,18 +26,6 @@ from solver.ukc.tide import Constituent, HarmonicTide
 from solver.ukc.transit import RoutePoint, Transit, tidal_window
 
 T0 = 1798243200.0  # 2026-12-26T00:00Z
-
-
-def timings(fn, repeat: int) -> tuple[float, float]:
-    """(min, median) seconds of ``repeat`` calls after two warm-up calls."""
-    fn()
-    fn()
-    out = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - start)
-    return min(out), statistics.median(out)
 
 
 def main(repeats: int = 30) -> None:
