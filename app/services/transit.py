@@ -10,13 +10,11 @@ from datetime import UTC, datetime
 
 import numpy as np
 
-from app.db import repository
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
-from app.services.canonical import canonical_hull, request_hash, rounded
-from app.services.ships import NotFound, resolve_stored_ships
+from app.services.canonical import canonical_hull, rounded
 from app.services.squat import build_channel
-from app.services.ukc import build_case, sea_state
+from app.services.ukc import build_case, list_results, sea_state, stored_result, through_cache
 from solver.constants import knots_to_m_s, m_s_to_knots
 from solver.errors import InputError
 from solver.ukc.tide import Constituent, HarmonicTide, WaterLevelSeries
@@ -162,32 +160,17 @@ def canonical_transit(request: TransitRequest) -> dict:
 
 def transit_through_cache(session_factory, request: TransitRequest,
                           api_key_id: str | None = None) -> tuple[dict, bool]:
-    with session_factory() as session:
-        resolved = resolve_stored_ships(request, session, fields=("ship",))
-        key = request_hash(canonical_transit(resolved))
-        row = repository.find_ukc_check(session, key)
-        if row is not None:
-            return {**row.result, "id": row.id, "cached": True}, False
-    answer = compute_transit(resolved)
-    with session_factory() as session:
-        row, created = repository.store_ukc_check(
-            session, key, "transit", request.model_dump(mode="json", by_alias=True), answer,
-            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
-        return {**row.result, "id": row.id, "cached": not created}, created
+    """``POST /v1/transits`` through the cache (:func:`app.services.ukc.through_cache`)."""
+    return through_cache(session_factory, request, "transit", canonical_transit,
+                         compute_transit, ("ship",), api_key_id)
 
 
 def stored_transit(session, transit_id: str) -> dict:
-    row = repository.get_ukc_check(session, transit_id, kind="transit")
-    if row is None:
-        raise NotFound(f"no stored transit {transit_id!r}")
-    return {**row.result, "id": row.id, "cached": True}
+    return stored_result(session, transit_id, "transit")
 
 
 def list_transits(session, limit: int, offset: int, ship: str | None) -> dict:
-    rows, total = repository.list_ukc_checks(session, "transit", limit, offset, ship)
-    return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
-                       "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
-            "total": total, "limit": limit, "offset": offset}
+    return list_results(session, "transit", limit, offset, ship)
 
 
 def transit_csv(answer: dict) -> str:

@@ -202,38 +202,59 @@ def canonical_check(request: UkcCheckRequest) -> dict:
     return {"model": MODEL_VERSION, "problem": "ukc_check", **rounded(data)}
 
 
-def check_through_cache(session_factory, request: UkcCheckRequest,
-                        api_key_id: str | None = None) -> tuple[dict, bool]:
-    """The answer to ``request`` and whether it was newly computed (stored either way)."""
+def through_cache(session_factory, request, kind: str, canonical, compute,
+                  fields: tuple[str, ...], api_key_id: str | None = None) -> tuple[dict, bool]:
+    """The answer to a check (``kind`` ``point``) or transit request and whether it was newly
+    computed: stored ships resolved (``fields``), the canonical form's hash looked up, else
+    ``compute`` run and the answer stored (once, even when two requests race)."""
     with session_factory() as session:
-        resolved = resolve_stored_ships(request, session,
-                                        fields=("ship",) + (("other",) if request.other else ()))
-        key = request_hash(canonical_check(resolved))
+        resolved = resolve_stored_ships(request, session, fields=fields)
+        key = request_hash(canonical(resolved))
         row = repository.find_ukc_check(session, key)
         if row is not None:
             return {**row.result, "id": row.id, "cached": True,
                     "ship_name": request.ship.name}, False
-    answer = compute_check(resolved)
+    answer = compute(resolved)
     with session_factory() as session:
         row, created = repository.store_ukc_check(
-            session, key, "point", request.model_dump(mode="json"), answer,
+            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
             verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
         return {**row.result, "id": row.id, "cached": not created}, created
 
 
-def stored_check(session, check_id: str) -> dict:
-    row = repository.get_ukc_check(session, check_id, kind="point")
+def check_through_cache(session_factory, request: UkcCheckRequest,
+                        api_key_id: str | None = None) -> tuple[dict, bool]:
+    """``POST /v1/ukc-checks`` through the cache (:func:`through_cache`)."""
+    fields = ("ship",) + (("other",) if request.other else ())
+    return through_cache(session_factory, request, "point", canonical_check, compute_check,
+                         fields, api_key_id)
+
+
+def stored_result(session, result_id: str, kind: str) -> dict:
+    """A stored check (``kind`` ``point``) or transit by id; :class:`NotFound` if none."""
+    row = repository.get_ukc_check(session, result_id, kind=kind)
     if row is None:
-        raise NotFound(f"no stored UKC check {check_id!r}")
+        what = "UKC check" if kind == "point" else kind
+        raise NotFound(f"no stored {what} {result_id!r}")
     return {**row.result, "id": row.id, "cached": True}
+
+
+def stored_check(session, check_id: str) -> dict:
+    return stored_result(session, check_id, "point")
+
+
+def list_results(session, kind: str, limit: int, offset: int, ship: str | None,
+                 verdict: str | None = None) -> dict:
+    """Stored checks or transits, newest first (without their answers)."""
+    rows, total = repository.list_ukc_checks(session, kind, limit, offset, ship, verdict)
+    return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
+                       "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
+            "total": total, "limit": limit, "offset": offset}
 
 
 def list_checks(session, limit: int, offset: int, ship: str | None,
                 verdict: str | None) -> dict:
-    rows, total = repository.list_ukc_checks(session, "point", limit, offset, ship, verdict)
-    return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
-                       "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
-            "total": total, "limit": limit, "offset": offset}
+    return list_results(session, "point", limit, offset, ship, verdict)
 
 
 def policy_presets() -> list[dict]:

@@ -64,8 +64,8 @@ radiation damping of JMO's fit (sec. 3, valid for ``1 <= B_1/T <= 6``)::
 ``[C44 - omega_e^2 I44 - i omega_e B44] eta4 = i M`` with ``C44 = rho g V GM``, ``I44 = rho V
 r44^2`` (``r44`` the roll radius of gyration *including* the added inertia: natural frequency
 ``omega_4 = sqrt(g GM) / r44``) and ``B44 = max(L b44, 2 zeta sqrt(I44 C44))`` (``zeta`` the
-total roll damping as a fraction of critical, seed 001 eq 42's ``kappa``; JMO add a viscous
-fraction to the wave damping instead).
+total roll damping as a fraction of critical, the ``kappa`` of Yuan, Incecik & Day 2014, eq 42;
+JMO add a viscous fraction to the wave damping instead).
 
 JMO's moment vanishes in long waves (the fitted ``b44`` falls off as ``exp(b w^-1.3)``), where a
 free-floating ship's roll follows the wave slope: ``roll_excitation="wave_slope"`` replaces it
@@ -77,7 +77,7 @@ the waterplane moment of a rectangle) and ``r = 0.73 + 0.6 OG / T`` (IMO 2008, I
 Defaults: ``r44`` from the roll period of the IMO weather criterion ``T_4 = 2 C B / sqrt(GM)``,
 ``C = 0.373 + 0.023 B/T - 0.043 L/100`` (IMO 2008, IS Code Part A 2.3), i.e. ``r44 = C B
 sqrt(g) / pi``; ``C_WP = (1 + 2 C_b) / 3`` (Schneekluth & Bertram 1998); ``zeta = 0.2``
-(Yuan, Incecik & Day 2014, seed 001 sec. 5.1, eq 42: 0.2 matched the experiments of their
+(Yuan, Incecik & Day 2014, sec. 5.1, eq 42: 0.2 matched the experiments of their
 supply ship; also the default of Fossen's MSS ``waveresponse345``) -- large for a lightly
 damped ship: give the ship's own value where known.
 """
