@@ -200,3 +200,43 @@ def test_keel_point_sigma_against_capytaine(case):
         assert np.all((jmo[180.0, tp][:2] > 0.5) & (jmo[180.0, tp][:2] < 1.0))  # bow, stern
         assert np.all((jmo[135.0, tp][:2] > 0.55) & (jmo[135.0, tp][:2] < 1.0))
         assert np.all(slope[135.0, tp][2:] > 0.2)
+
+
+def test_strip_theory_keel_motion_against_capytaine(case):
+    """The default wave response of the UKC check (heave and pitch by strip theory with the
+    sections' coefficients in this depth, :mod:`solver.seakeeping.strip_theory`; roll by the
+    closed form) against the 3-D motions: sigma at (bow, stern, port bilge, starboard bilge),
+    strip / 3-D.  Measured:
+
+    ============  =====  =========================
+    heading       Tp s   strip theory / 3-D
+    ============  =====  =========================
+    beam 90       10     1.06 1.10 1.08 1.08
+    beam 90       14     1.05 1.09 1.34 0.89
+    bow-q. 135    10     1.06 1.14 0.69 0.88
+    bow-q. 135    14     1.00 1.08 1.13 0.61
+    head 180      10     1.03 1.13 0.99 0.96
+    head 180      14     0.95 1.02 1.00 0.98
+    ============  =====  =========================
+
+    Bow and stern, where the clearance is least in head and quartering seas, are within
+    -5 % / +14 % in every case (the closed form: -40 %), so are the bilges in head seas; the
+    bilges in oblique seas carry the closed-form roll (its heave-roll phase) and stay
+    within -39 % / +34 %.
+    """
+    from solver.seakeeping.strip_theory import StripTheoryRaos, strip_section_table
+    from solver.strip import strip_hull_from_section_hull
+
+    hull = library_hull("series60_cb070")
+    strips = strip_hull_from_section_hull(hull, waterline_only=True)
+    raos = StripTheoryRaos(case["ship"], strips, strip_section_table(strips, case["depth"]),
+                           0.0)
+    for beta in HEADINGS_DEG:
+        for tp in (10.0, 14.0):
+            ratio = _sigmas(case, raos, tp, beta) / _sigmas(case, case["table"], tp, beta)
+            print("sigma strip / 3-D", beta, tp, np.round(ratio, 3))
+            assert np.all((ratio[:2] > 0.93) & (ratio[:2] < 1.16)), (beta, tp, ratio)
+            if beta == 180.0:
+                np.testing.assert_allclose(ratio[2:], 1.0, atol=0.06)
+            else:
+                assert np.all((ratio[2:] > 0.5) & (ratio[2:] < 1.45)), (beta, tp, ratio)

@@ -58,7 +58,7 @@ from solver.seakeeping.closed_form import (
     closed_form_raos,
     validity_warnings,
 )
-from solver.seakeeping.raos import RaoTable, heading_to_beta_deg
+from solver.seakeeping.raos import heading_to_beta_deg
 from solver.validation import finite_number, finite_vector, non_negative, positive
 
 
@@ -317,7 +317,7 @@ def _check_points(points_x_m, points_y_m):
 
 # ====================================================================== entry point
 def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: float,
-                points_x_m, points_y_m, exposure_s: float, *, raos: RaoTable | None = None,
+                points_x_m, points_y_m, exposure_s: float, *, raos=None,
                 clearance_m=None, options: MotionOptions | None = None) -> KeelMotion:
     """Wave-induced vertical motion of keel points: sigma, Tz, MPM, exceedance probability.
 
@@ -334,8 +334,9 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
         Keel points: m forward of the AP, m to port.
     exposure_s : float
         Duration the ship is exposed to the sea state, s (> 0).
-    raos : RaoTable, optional
-        Tabulated RAOs (e.g. of a 3-D panel run) used instead of the closed form.
+    raos : RaoTable or StripTheoryRaos, optional
+        Tabulated RAOs (e.g. of a 3-D panel run) or strip theory in finite depth
+        (:mod:`solver.seakeeping.strip_theory`) used instead of the closed form.
     clearance_m : float or array_like, optional
         Clearance under each point (m): gives :attr:`KeelMotion.exceedance_probability`.
     options : MotionOptions, optional
@@ -348,8 +349,8 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
         raise InputError("ship", "must be a MotionShip")
     if not isinstance(sea, SeaState):
         raise InputError("waves", "must be a SeaState")
-    if raos is not None and not isinstance(raos, RaoTable):
-        raise InputError("raos", "must be a RaoTable")
+    if raos is not None and not callable(getattr(raos, "at", None)):
+        raise InputError("raos", "must be a RaoTable or StripTheoryRaos")
     options = options or MotionOptions()
     U = non_negative(speed_m_s, "speed_m_s")
     heading = finite_number(heading_deg, "ship.heading_deg")
@@ -390,7 +391,9 @@ def keel_motion(ship: MotionShip, sea: SeaState, speed_m_s: float, heading_deg: 
         method, source = "closed_form", CLOSED_FORM_SOURCE
         warnings += validity_warnings(ship, U, sea.depth_m)
     else:
-        method, source = "table", raos.source
+        method, source = getattr(raos, "method", "table"), raos.source
+        if callable(getattr(raos, "validity_warnings", None)):
+            warnings += raos.validity_warnings(U)
         if abs(raos.speed_m_s - U) > 0.05 * max(U, 1.0):
             warnings.append(f"RAO table computed at {raos.speed_m_s:.3g} m/s, used at "
                             f"{U:.3g} m/s")

@@ -49,7 +49,9 @@ from functools import cached_property
 
 import numpy as np
 
+from solver.dispersion import wavenumber
 from solver.errors import InputError, PhysicsError
+from solver.strip.finite_depth import finite_depth_section_coefficients
 from solver.strip.sections import section_coefficients
 from solver.validation import finite_number, finite_vector, positive
 
@@ -212,15 +214,32 @@ def wigley_strip_hull(form: str = "I", length_m: float | None = None,
         0.0, length, draft, n_stations, n_points, length, f"wigley {key}")
 
 
-def strip_hull_from_section_hull(hull, n_stations: int = 30, n_points: int = 21) -> StripHull:
+def strip_hull_from_section_hull(hull, n_stations: int = 30, n_points: int = 21, *,
+                                 waterline_only: bool = False) -> StripHull:
     """Strips of a :class:`solver.hull.SectionHull`, with the sections reconstructed from
     ``S``, ``B`` and the keel depth (Lewis forms, :func:`solver.panel.section_contours`).
 
-    Stations where the waterline beam vanishes (a bulb) cannot be treated and are refused.
+    Stations where the waterline beam vanishes (a bulb) cannot be treated: they are refused,
+    or with ``waterline_only`` the strips span only the length where the hull cuts the
+    waterline (a bulb ahead of it, a few per cent of the volume, is left out).
     """
     from solver.panel.mesh import section_contours
 
-    x, w = _gauss_stations(hull.x_aft_m, hull.x_fwd_m, n_stations)
+    x_aft, x_fwd = hull.x_aft_m, hull.x_fwd_m
+    if waterline_only:
+        x_tab = np.asarray(hull.x_m, dtype=float)
+        beam = np.asarray(hull.beam_m, dtype=float)
+        cuts = np.flatnonzero(beam > 1e-3 * beam.max())
+        if cuts.size < 2:
+            raise InputError("hull", "the hull does not cut the waterline")
+        x_aft, x_fwd = float(x_tab[cuts[0]]), float(x_tab[cuts[-1]])
+        if cuts[0] > 0:          # the waterline ends between two stations: where it closes
+            x_aft = float(np.interp(0.0, beam[cuts[0] - 1:cuts[0] + 1],
+                                    x_tab[cuts[0] - 1:cuts[0] + 1]))
+        if cuts[-1] < x_tab.size - 1:
+            x_fwd = float(np.interp(0.0, beam[cuts[-1]:cuts[-1] + 2][::-1],
+                                    x_tab[cuts[-1]:cuts[-1] + 2][::-1]))
+    x, w = _gauss_stations(x_aft, x_fwd, n_stations)
     contours = section_contours(hull, x, int(n_points) - 1)
     if np.any(contours.y_m[:, -1] <= 0.0):
         raise InputError("hull", "a station has no waterline beam (a bulb): not for strips")
@@ -299,8 +318,9 @@ def strip_theory_motions(hull: StripHull, speed_m_s: float, omegas, heading_rad:
                          *, rho: float = 1025.0, g: float = 9.80665,
                          mass_kg: float | None = None, lcg_m: float | None = None,
                          vcg_m: float | None = None,
-                         radius_of_gyration_m: float | None = None) -> StripResult:
-    """Coupled heave and pitch in regular deep-water waves by STF strip theory.
+                         radius_of_gyration_m: float | None = None,
+                         depth_m: float | None = None) -> StripResult:
+    """Coupled heave and pitch in regular waves by STF strip theory, deep or finite depth.
 
     Salvesen, Tuck & Faltinsen (1970) eqs 22-23 (coefficients, no transom terms), 27-28 and
     36-37 (Froude-Krylov and diffraction excitation with the sectional heave potentials);
@@ -326,6 +346,10 @@ def strip_theory_motions(hull: StripHull, speed_m_s: float, omegas, heading_rad:
         buoyancy (no ``rho g V (z_B - z_G)`` term in ``C55``).
     radius_of_gyration_m : float, optional
         Pitch radius of gyration about the centre of gravity, m; default ``0.25 L``.
+    depth_m : float, optional
+        Water depth, m: the finite-depth dispersion relation and the sections' coefficients
+        and excitation in that depth (:mod:`solver.strip.finite_depth`); default deep water
+        (Frank's close-fit sections).
 
     Returns
     -------
@@ -348,7 +372,8 @@ def strip_theory_motions(hull: StripHull, speed_m_s: float, omegas, heading_rad:
     beta = finite_number(heading_rad, "heading_rad")
     rho = positive(rho, "rho")
     g = positive(g, "g")
-    k = w * w / g
+    depth = None if depth_m is None else positive(depth_m, "depth_m")
+    k = wavenumber(w, depth, g)
     we = w - k * U * math.cos(beta)
     if np.any(we <= 1e-9 * w):
         i = int(np.flatnonzero(we <= 1e-9 * w)[0])
@@ -361,11 +386,34 @@ def strip_theory_motions(hull: StripHull, speed_m_s: float, omegas, heading_rad:
     gyr = 0.25 * hull.length_m if radius_of_gyration_m is None else positive(
         radius_of_gyration_m, "radius_of_gyration_m")
 
-    sec = section_coefficients(hull.contour_y, hull.contour_z, we, rho, g, wavenumbers=k,
-                               wave_heading_sin=math.sin(beta))
+    if depth is None:
+        sec = section_coefficients(hull.contour_y, hull.contour_z, we, rho, g, wavenumbers=k,
+                                   wave_heading_sin=math.sin(beta))
+    else:
+        sec = finite_depth_section_coefficients(hull.contour_y, hull.contour_z, we, depth,
+                                                rho=rho, gravity=g, wavenumbers=k,
+                                                wave_heading_sin=math.sin(beta))
+    motions = _equations_of_motion(
+        hull, w, k, we, np.full(w.shape, beta), U, np.atleast_2d(sec.added_mass),
+        np.atleast_2d(sec.damping), np.atleast_2d(sec.froude_krylov),
+        np.atleast_2d(sec.diffraction), rho=rho, g=g, mass=mass, x_ref=x_ref, zg=zg, gyr=gyr)
+    irregular = np.atleast_2d(sec.irregular).any(axis=0)
+    return StripResult(omega=w, omega_e=we, wavenumber=k, speed_m_s=U, heading_rad=beta,
+                       irregular=irregular, x_ref_m=float(x_ref), **motions)
+
+
+def _equations_of_motion(hull: StripHull, w, k, we, beta, U: float, a, b, froude, diffraction,
+                         *, rho: float, g: float, mass: float, x_ref: float, zg: float,
+                         gyr: float) -> dict:
+    """STF's coefficients, excitation and the coupled heave-pitch solve, for ``n`` waves.
+
+    ``w, k, we, beta``: shape (n,); the sectional ``a, b`` (at ``we``), ``froude`` and
+    ``diffraction`` integrals: shape (stations, n).  Returns the fields ``A, B, C, M, F,
+    heave, pitch`` of :class:`StripResult`.
+    """
+    volume = hull.volume_m3
     wx = hull.weights_m
     xi = hull.x_m - x_ref
-    a, b = np.atleast_2d(sec.added_mass), np.atleast_2d(sec.damping)   # (stations, n)
 
     def integral(f, power):
         return np.einsum("s,s,sn->n", wx, xi ** power, f)
@@ -387,16 +435,91 @@ def strip_theory_motions(hull: StripHull, speed_m_s: float, omegas, heading_rad:
     C = np.array([[c33, c35], [c35, c55]])
     M = np.diag([mass, mass * gyr * gyr])
 
-    phase = np.exp(1j * k[None, :] * xi[:, None] * math.cos(beta))    # (stations, n)
-    f_fk = -rho * g * phase * np.atleast_2d(sec.froude_krylov)
-    h = 1j * w[None, :] * phase * np.atleast_2d(sec.diffraction)
+    phase = np.exp(1j * k[None, :] * xi[:, None] * np.cos(beta)[None, :])  # (stations, n)
+    f_fk = -rho * g * phase * froude
+    h = 1j * w[None, :] * phase * diffraction
     F = np.empty((w.size, 2), dtype=complex)
     F[:, 0] = integral(f_fk, 0) - 1j * we * rho * integral(h, 0)
     F[:, 1] = -integral(f_fk, 1) + 1j * we * rho * integral(h, 1) - rho * U * integral(h, 0)
 
     system = (-we2[:, None, None] * (M[None] + A) - 1j * we[:, None, None] * B + C[None])
     eta = np.linalg.solve(system, F[:, :, None])[..., 0]
-    irregular = np.atleast_2d(sec.irregular).any(axis=0)
-    return StripResult(omega=w, omega_e=we, wavenumber=k, speed_m_s=U, heading_rad=beta, A=A,
-                       B=B, C=C, M=M, F=F, heave=eta[:, 0], pitch=eta[:, 1],
-                       irregular=irregular, x_ref_m=float(x_ref))
+    return dict(A=A, B=B, C=C, M=M, F=F, heave=eta[:, 0], pitch=eta[:, 1])
+
+
+def strip_raos(hull: StripHull, table, speed_m_s: float, omegas, betas_rad, *,
+               rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
+               lcg_m: float | None = None, vcg_m: float | None = None,
+               radius_of_gyration_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Heave and pitch RAOs in finite depth on a grid of wave frequencies and directions.
+
+    The equations of :func:`strip_theory_motions` for every ``(omega, beta)`` at once, with
+    the sections' radiation taken from a :class:`solver.strip.finite_depth.SectionTable` of
+    this hull in this depth (interpolated at each encounter frequency), so that one table
+    serves every speed and heading.  A wave met at a negative encounter frequency (the ship
+    outrunning following waves) takes the sections' coefficients at ``|omega_e|`` and the
+    conjugate of their radiation potential (that of the negative frequency); ``|omega_e|``
+    below the table's lowest frequency takes that frequency's
+    coefficients (the quasi-static limit).
+
+    Parameters
+    ----------
+    hull : StripHull
+    table : SectionTable
+        Of ``hull``'s contours in the water depth.
+    speed_m_s : float
+        Forward speed, m/s (>= 0).
+    omegas : array_like, shape (n,)
+        Wave frequencies (earth frame), rad/s (> 0).
+    betas_rad : array_like, shape (m,)
+        Wave directions relative to the ship (``pi`` head seas).
+    rho, g, mass_kg, lcg_m, vcg_m, radius_of_gyration_m
+        As :func:`strip_theory_motions`.
+
+    Returns
+    -------
+    heave, pitch : ndarray of complex, shape (n, m)
+        m/m (up) and rad/m (bow down), phases to the crest at the reference point.
+    """
+    U = finite_number(speed_m_s, "speed_m_s")
+    if U < 0.0:
+        raise InputError("speed_m_s", f"must not be negative (got {U:g})")
+    w1 = finite_vector(omegas, "omegas")
+    b1 = finite_vector(betas_rad, "betas_rad")
+    if w1.size == 0 or np.any(w1 <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    w, beta = (a.ravel() for a in np.meshgrid(w1, b1, indexing="ij"))
+    heave, pitch = strip_raos_at(hull, table, U, w, beta, rho=rho, g=g, mass_kg=mass_kg,
+                                 lcg_m=lcg_m, vcg_m=vcg_m,
+                                 radius_of_gyration_m=radius_of_gyration_m)
+    return heave.reshape(w1.size, b1.size), pitch.reshape(w1.size, b1.size)
+
+
+def strip_raos_at(hull: StripHull, table, speed_m_s: float, omega, beta, *,
+                  rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
+                  lcg_m: float | None = None, vcg_m: float | None = None,
+                  radius_of_gyration_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`strip_raos` at pairs ``(omega[i], beta[i])`` (flat arrays of one shape)."""
+    U = float(speed_m_s)
+    w = np.asarray(omega, dtype=float).ravel()
+    beta = np.broadcast_to(np.asarray(beta, dtype=float), np.shape(omega)).ravel()
+    depth = table.depth_m
+    k = wavenumber(w, depth, g)
+    we_signed = w - k * U * np.cos(beta)
+    backwards = we_signed < 0.0
+    we = np.maximum(np.abs(we_signed), table.omega[0])
+    volume = hull.volume_m3
+    mass = rho * volume if mass_kg is None else positive(mass_kg, "mass_kg")
+    x_ref = hull.lcb_m if lcg_m is None else finite_number(lcg_m, "lcg_m")
+    zg = hull.zb_m if vcg_m is None else finite_number(vcg_m, "vcg_m")
+    gyr = 0.25 * hull.length_m if radius_of_gyration_m is None else positive(
+        radius_of_gyration_m, "radius_of_gyration_m")
+    a, b, froude, diffraction = table.coefficients(we, k, np.sin(beta), rho=rho)
+    # met backwards (omega_e < 0): the radiation potential at -|omega_e| is the conjugate of
+    # that at |omega_e|, a33 and b33 are even in the frequency; STF's formulas then hold with
+    # the signed omega_e
+    diffraction = np.where(backwards[None, :], diffraction.conj(), diffraction)
+    we = np.where(backwards, -we, we)
+    out = _equations_of_motion(hull, w, k, we, beta, U, a, b, froude, diffraction,
+                               rho=rho, g=g, mass=mass, x_ref=x_ref, zg=zg, gyr=gyr)
+    return out["heave"], out["pitch"]

@@ -60,7 +60,7 @@ DRAFT_STEP_M = 0.01
 SPEED_TABLE_FROM_KN = 3.0
 KEEL_SCAN_POINTS = 41
 SQUAT_METHODS = ("slender_body", "envelope", *FORMULAS)
-MOTION_METHODS = ("fast", "dvk")
+MOTION_METHODS = ("fast", "strip_theory", "closed_form", "dvk")
 SLENDER_BODY_SOURCE = ("Tuck 1966 (subcritical), Tuck 1967 (supercritical); canals by images; "
                        "dredged channels after Beck, Newman & Tuck 1975")
 PASSING_SOURCE = "Gourlay 2009 (two ships passing in shallow water, eq 3, 18)"
@@ -187,7 +187,10 @@ class PassingInput:
 class Methods:
     """``squat``: ``slender_body``, ``envelope`` (the largest of slender-body theory and the
     empirical formulas inside their validity range at each point) or one empirical formula;
-    ``motions``: ``fast`` (spectral, closed-form RAOs in finite depth) or ``dvk`` (the
+    ``motions``: spectral keel-point statistics with the RAOs of ``strip_theory`` (heave and
+    pitch by strip theory in the water depth, roll by the closed form), ``closed_form``
+    (Jensen, Mansour & Olsen 2004 with the finite-depth incident wave) or ``fast`` (strip
+    theory where the hull's sections allow it, else the closed form); or ``dvk`` (the
     Finnish calculator's regular-wave pitch allowance)."""
 
     squat: str = "slender_body"
@@ -489,8 +492,11 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
                         "critical")
     if getattr(waves, "depth_m", None) != water.depth_m:
         waves = replace(waves, depth_m=water.depth_m)  # the sea at the depth checked
+    raos = None
+    if case.methods.motions in ("fast", "strip_theory"):
+        raos = _strip_raos(case, hull, motion_ship, speed, water, kg, warnings)
     motion = keel_motion(motion_ship, waves, speed, case.ship.heading_deg,
-                         points.x, points.y, case.policy.exposure_s)
+                         points.x, points.y, case.policy.exposure_s, raos=raos)
     sigma = np.asarray(motion.sigma_m, dtype=float)
     p = case.policy.wave_exceedance_probability
     if p is None:
@@ -502,13 +508,50 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
         values = sigma * np.sqrt(2.0 * np.log(np.maximum(n / -math.log1p(-p), 1.0)))
         level = f"exceeded with probability {p:g} in {case.policy.exposure_s:g} s"
     warnings.extend(motion.warnings)
-    if any(_relative_angle_rad(c.direction_deg, case.ship.heading_deg) < math.radians(60.0)
-           for c in waves.components):
+    if raos is None and any(_relative_angle_rad(c.direction_deg, case.ship.heading_deg)
+                            < math.radians(60.0) for c in waves.components):
         warnings.append("closed-form motions in head and bow-quartering seas: 15-40 % below "
                         "a 3-D panel solution at the bow and stern at h/T 1.5 (the box form "
                         "and deep-water coefficients; docs/seakeeping.md); add a margin or "
-                        "check with a 3-D wave run of this ship")
+                        "use methods.motions strip_theory")
     return values, f"{motion.method} ({level})", motion.source, warnings
+
+
+def _strip_raos(case: UkcCase, hull: SectionHull, motion_ship, speed: float, water: Water,
+                kg: float | None, warnings: list[str]):
+    """Strip-theory RAOs of this hull in this depth (the sections and their finite-depth
+    table cached on the ship), or ``None`` for the closed form where ``fast`` allows it."""
+    from solver.seakeeping.strip_theory import StripTheoryRaos, strip_section_table
+    from solver.strip import strip_hull_from_section_hull
+
+    ship = case.ship
+    key = ("strip", id(hull))
+    strips = ship.floated.get(key)
+    try:
+        if isinstance(strips, InputError):
+            raise strips
+        if strips is None:
+            try:
+                strips = strip_hull_from_section_hull(hull, waterline_only=True)
+            except InputError as error:
+                ship.floated[key] = error
+                raise
+            ship.floated[key] = strips
+        table_key = ("strip_table", id(hull), round(water.depth_m, 6))
+        table = ship.floated.get(table_key)
+        if table is None:
+            table = strip_section_table(strips, water.depth_m, water.gravity_m_s2)
+            if len(ship.floated) < 256:
+                ship.floated[table_key] = table
+    except InputError as error:
+        if case.methods.motions == "strip_theory":
+            raise
+        warnings.append(f"closed-form motions: strip theory cannot take this hull "
+                        f"({error.reason})")
+        return None
+    vcg = None if kg is None else kg - hull.hydrostatics.draft_m
+    return StripTheoryRaos(motion_ship, strips, table, speed, vcg_m=vcg,
+                           rho=water.density_kg_m3, gravity=water.gravity_m_s2)
 
 
 # ============================================================================= the check
@@ -537,7 +580,7 @@ def _evaluate(case: UkcCase, hull: SectionHull, drafts: tuple[float, float],
     warnings.extend(squat_warnings)
     heel, heel_method, heel_source = heel_term(case, hull, speed, water, defaults)
     gm_kg = None
-    if case.waves is not None and case.methods.motions == "fast":
+    if case.waves is not None and case.methods.motions != "dvk":
         gm_kg = metacentric_height_m(hull, ship.gm_m, ship.kg_m)
     radius = ship.bilge_radius_m
     if heel and radius is None:

@@ -1,0 +1,135 @@
+"""Heave and pitch by strip theory in finite depth, roll by the closed form: the fast RAOs.
+
+:class:`StripTheoryRaos` gives :func:`solver.seakeeping.keel_motion` the heave and pitch of
+Salvesen, Tuck & Faltinsen's (1970) strip theory with each section's coefficients in the
+water depth (:mod:`solver.strip.finite_depth`: the rectangle of the section's beam and area,
+solved exactly by matched eigenfunctions), at every wave frequency and direction of the sea
+state, and the roll of Jensen, Mansour & Olsen (2004) (:mod:`solver.seakeeping.closed_form`).
+In shallow water this removes the two faults of the closed form in head and quartering seas
+(the box without taper, the deep-water added mass): see ``docs/seakeeping.md`` for the
+comparison with a 3-D panel code.  The section table is built once per hull and depth and
+serves every speed and heading.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
+from solver.strip.finite_depth import SectionTable, section_table
+from solver.strip.stf import StripHull, strip_raos_at
+
+SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28; "
+          "sections as rectangles by eigenfunction matching, Black, Mei & Bray 1971); roll "
+          "by Jensen, Mansour & Olsen 2004")
+
+COARSE_FREQUENCIES = 40
+"""Frequencies at which heave and pitch are solved for a sea state's grid (interpolated)."""
+
+TABLE_FREQUENCIES = 48
+"""Frequencies of a hull's section table (geometric, 0.05 to 14 ``sqrt(g/L)``)."""
+
+
+def strip_section_table(hull: StripHull, depth_m: float,
+                        gravity: float = GRAVITY_M_S2) -> SectionTable:
+    """The section table of ``hull`` in ``depth_m`` on the frequencies the motions need:
+    ``0.05-14 sqrt(g/L)`` (``lambda/L`` from about 0.03 to beyond any sea; above, the heave
+    and pitch excitation of a ship has vanished)."""
+    scale = math.sqrt(gravity / hull.length_m)
+    omegas = np.geomspace(0.05 * scale, 14.0 * scale, TABLE_FREQUENCIES)
+    return section_table(hull.contour_y, hull.contour_z, depth_m, omegas, gravity=gravity)
+
+
+@dataclass(frozen=True, eq=False)
+class StripTheoryRaos:
+    """RAOs of one ship at one speed and depth, computed at the frequencies asked for.
+
+    Parameters
+    ----------
+    ship : MotionShip
+        The particulars (roll, the reference point ``x_ref = L/2``, the pitch radius).
+    hull : StripHull
+        The ship's sections.
+    table : SectionTable
+        ``hull``'s sections in the water depth (:func:`strip_section_table`).
+    speed_m_s : float
+        m/s.
+    vcg_m : float, optional
+        Height of the centre of gravity above the waterline, m (the pitch restoring);
+        default that of the centre of buoyancy.
+    rho, gravity : float
+    """
+
+    ship: MotionShip
+    hull: StripHull
+    table: SectionTable
+    speed_m_s: float
+    vcg_m: float | None = None
+    rho: float = SEAWATER_DENSITY_KG_M3
+    gravity: float = GRAVITY_M_S2
+    method: str = field(default="strip_theory", init=False)
+    source: str = field(default=SOURCE, init=False)
+
+    @property
+    def x_ref_m(self) -> float:
+        return self.ship.x_ref_m
+
+    def covers(self) -> tuple[float, float]:
+        """Every frequency (computed, not tabulated)."""
+        return 0.0, math.inf
+
+    def validity_warnings(self, speed_m_s: float) -> list[str]:
+        """Where strip theory or the closed-form roll leaves its range (plain words)."""
+        ship = self.ship
+        out = [w for w in validity_warnings(ship, speed_m_s, None) if "roll" in w]
+        fn = speed_m_s / math.sqrt(self.gravity * ship.lpp_m)
+        if fn > 0.4:
+            out.append(f"strip-theory motions: Froude number {fn:.2f} above 0.4, beyond "
+                       "the speeds strip theory is known to hold")
+        if ship.lpp_m / ship.beam_m < 4.0:
+            out.append(f"strip-theory motions: L/B = {ship.lpp_m / ship.beam_m:.2f} below 4: "
+                       "the slender-ship assumption is rough")
+        return out
+
+    def at(self, omega, beta_rad, omega_e) -> Raos:
+        """Heave, pitch and roll at ``omega`` and ``beta_rad`` (broadcast).
+
+        On a grid of frequencies shared by every direction (``omega`` of shape ``(n, 1)``
+        against ``beta`` of shape ``(1, m)``, as :func:`keel_motion` asks) with more than
+        :data:`COARSE_FREQUENCIES` frequencies, heave and pitch are solved on that many
+        frequencies spread geometrically over the same range and interpolated linearly
+        (the RAOs are smooth on this scale: ``docs/seakeeping.md`` gives the error).
+        """
+        w, beta = np.broadcast_arrays(np.asarray(omega, dtype=float),
+                                      np.asarray(beta_rad, dtype=float))
+        column = np.asarray(omega, dtype=float)
+        shared = (w.ndim == 2 and column.ndim == 2 and column.shape[1] == 1
+                  and column.shape[0] > COARSE_FREQUENCIES and np.all(column > 0.0)
+                  and np.all(np.diff(column[:, 0]) > 0.0))
+        if shared:
+            grid = np.geomspace(column[0, 0], column[-1, 0], COARSE_FREQUENCIES)
+            coarse_w, coarse_b = np.meshgrid(grid, beta[0], indexing="ij")
+            heave_c, pitch_c = self._heave_pitch(coarse_w.ravel(), coarse_b.ravel())
+            heave_c = heave_c.reshape(coarse_w.shape)
+            pitch_c = pitch_c.reshape(coarse_w.shape)
+            j1 = np.clip(np.searchsorted(grid, column[:, 0]), 1, grid.size - 1)
+            j0 = j1 - 1
+            t = ((column[:, 0] - grid[j0]) / (grid[j1] - grid[j0]))[:, None]
+            heave = (1.0 - t) * heave_c[j0] + t * heave_c[j1]
+            pitch = (1.0 - t) * pitch_c[j0] + t * pitch_c[j1]
+        else:
+            heave, pitch = self._heave_pitch(w.ravel(), beta.ravel())
+            heave, pitch = heave.reshape(w.shape), pitch.reshape(w.shape)
+        roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self.table.depth_m,
+                                self.gravity).roll
+        return Raos(omega=w, beta=beta, omega_e=np.asarray(omega_e, dtype=float),
+                    heave=heave, pitch=pitch, roll=roll, x_ref_m=self.ship.x_ref_m)
+
+    def _heave_pitch(self, omega, beta):
+        return strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                             rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
+                             vcg_m=self.vcg_m, radius_of_gyration_m=self.ship.pitch_radius)

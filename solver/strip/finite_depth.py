@@ -1,0 +1,456 @@
+"""Heave of ship sections in water of finite depth: the rectangle by eigenfunction matching.
+
+In shallow water (``h/T`` below about 3) a section's heave added mass grows with the squeeze
+of the flow through the gap under the keel and its damping falls; deep-water coefficients
+(:mod:`solver.strip.sections`) then put the heave and pitch resonances at the wrong
+frequency and the wave response of the keel too low.  Here each section is replaced by the
+rectangle of the same waterline beam ``B`` and area ``S`` (draft ``d = S/B``: the
+displacement and the waterplane are kept, and with them the restoring and the Froude-Krylov
+force; a bulbous section, ``S/B`` deeper than the section, takes its own draft and the beam
+``S/d``), whose radiation problem in depth ``h`` is solved exactly by matched eigenfunction
+expansions (Black, Mei & Bray 1971; Sabuncu & Calisal 1981; the heave case of Zheng, You &
+Shen 2004, sec 2).
+
+The problem (time factor ``exp(-i omega t)``, ``y`` across, ``z`` up from the still
+waterline, ``u = z + h`` up from the bottom, unit heave velocity, ``nu = omega^2/g``)
+---------------------------------------------------------------------------------------
+Outside (``|y| > a = B/2``), the outgoing and evanescent modes::
+
+    phi_1 = sum_m A_m cos(kappa_m u) exp(-kappa_m (|y| - a)),
+    kappa_m tan(kappa_m h) = -nu,   kappa_0 = -i k_0 (k_0 tanh k_0 h = nu),
+    kappa_m in ((m - 1/2) pi/h, m pi/h) for m >= 1,
+
+(``cos(kappa_0 u) = cosh(k_0 u)``, ``exp(-kappa_0 y) = exp(i k_0 y)``).  Under the section
+(``|y| < a``, ``0 < u < g = h - d``), the particular solution of the body condition
+``phi_z = 1`` on ``u = g`` and ``phi_z = 0`` on ``u = 0`` plus the homogeneous modes::
+
+    phi_2 = (u^2 - y^2) / (2 g) + C_0 + sum_{n>=1} C_n cosh(lambda_n y)/cosh(lambda_n a)
+            cos(lambda_n u),     lambda_n = n pi / g.
+
+At ``|y| = a`` the potential is continuous across the gap (projected on
+``cos(lambda_n u)``, ``n = 0..N``) and the horizontal velocity is continuous across the gap
+and zero on the wall ``g < u < h`` (projected on ``cos(kappa_m u)`` over ``0..h``,
+``m = 0..N``): ``2 (N + 1)`` equations for ``A_m`` and ``C_n``, every integral in closed
+form.  The coefficients per unit length follow from the pressure on the bottom
+(normals out of the body, as :mod:`solver.strip.sections`)::
+
+    a33 = rho Re P,   b33 = rho omega Im P,   P = int_{-a}^{a} phi_2(y, g) dy,
+
+and, independently, the radiated energy gives ``b33 = 2 rho omega k_0 |A_0|^2
+int_0^h cosh^2(k_0 u) du``; the two are compared in the tests.  The series converges
+algebraically (the corners); ``n_modes = 40`` keeps ``a33`` within about 0.3 % of the
+converged value for ship sections (tests).
+
+Wave excitation (for :func:`solver.strip.strip_theory_motions`)
+----------------------------------------------------------------
+With the incident wave ``zeta exp(i k (x cos beta + y sin beta))`` in depth ``h``, the
+sections' Froude-Krylov integral on the real contour and Salvesen, Tuck & Faltinsen's (1970,
+eqs 27-28) diffraction integral with the rectangle's heave potential ``psi3`` carry the
+finite-depth decay of the incident pressure and velocities (the deep-water ``exp(k z)`` of
+:mod:`solver.strip.sections` becomes)::
+
+    froude_krylov = oint n_z cosh k(z+h)/cosh kh cos(k y s) ds
+    diffraction   = oint psi3 [n_z sinh k(z+h) cos(k y s) - s n_y cosh k(z+h) sin(k y s)]
+                    / sinh kh ds,        s = sin(beta).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.dispersion import wavenumber
+from solver.errors import InputError
+from solver.strip.sections import SectionCoefficients
+from solver.validation import finite_vector, positive
+
+DEFAULT_MODES = 40
+"""Modes in each region (the tests show the convergence)."""
+
+_BOTTOM_POINTS = 12
+_WALL_POINTS = 6
+
+
+def _evanescent_roots(nu_h: np.ndarray, n_modes: int) -> np.ndarray:
+    """``x_m = kappa_m h`` of ``x tan x = -nu h`` in ``((m - 1/2) pi, m pi)``, m = 1..n.
+
+    Bisection on ``f(x) = x sin x + nu h cos x`` (continuous, of opposite signs at the ends
+    of each interval), vectorised over every ``nu h`` and mode; 60 halvings reach double
+    precision.
+    """
+    m = np.arange(1, n_modes + 1, dtype=float)
+    lo = np.broadcast_to((m - 0.5) * math.pi, nu_h.shape + (n_modes,)).copy()
+    hi = np.broadcast_to(m * math.pi, lo.shape).copy()
+    nh = nu_h[..., None]
+
+    def f(x):
+        return x * np.sin(x) + nh * np.cos(x)
+
+    f_lo = f(lo)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        f_mid = f(mid)
+        same = np.sign(f_mid) == np.sign(f_lo)
+        lo = np.where(same, mid, lo)
+        f_lo = np.where(same, f_mid, f_lo)
+        hi = np.where(same, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def _cos_cos(p, q, length):
+    """``int_0^length cos(p u) cos(q u) du`` for complex ``p`` and real ``q`` (broadcast)."""
+    s = p - q
+    t = p + q
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.where(np.abs(s) > 1e-12, np.sin(s * length) / np.where(s == 0, 1, s), length)
+        b = np.where(np.abs(t) > 1e-12, np.sin(t * length) / np.where(t == 0, 1, t), length)
+    return 0.5 * (a + b)
+
+
+def _ratio_cosh(lam, y, a):
+    """``cosh(lam y) / cosh(lam a)`` for ``|y| <= a`` without overflow."""
+    ay = np.abs(y)
+    return np.exp(lam * (ay - a)) * (1.0 + np.exp(-2.0 * lam * ay)) / (
+        1.0 + np.exp(-2.0 * lam * a))
+
+
+def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
+                    gravity: float = GRAVITY_M_S2, n_modes: int = DEFAULT_MODES) -> dict:
+    """Heave radiation of rectangles in finite depth by matched eigenfunction expansions.
+
+    Parameters
+    ----------
+    half_beam_m, draft_m : array_like, shape (s,)
+        Half-beam ``a`` and draft ``d`` of each rectangle, m (``0 < d < h``).
+    depth_m : float
+        Water depth ``h``, m.
+    omegas : array_like, shape (n,)
+        Frequencies of oscillation, rad/s (> 0).
+    gravity : float
+        m/s^2.
+    n_modes : int
+        ``N``: modes ``0..N`` in each region.
+
+    Returns
+    -------
+    dict
+        ``force`` (s, n) complex: ``P = int phi_2(y, -d) dy`` of the unit-velocity potential,
+        m^2 (``a33 = rho Re P``, ``b33 = rho omega Im P``); ``energy`` (s, n): ``2 omega k_0
+        |A_0|^2 int_0^h cosh^2 k_0 u du``, m^2/s (``b33 / rho`` from the radiated waves);
+        ``bottom_y`` (q,) and ``bottom_phi`` (s, n, q): Gauss points ``y/a`` in (0, 1) on
+        the bottom and the potential there; ``wall_u`` (s, r) and ``wall_phi`` (s, n, r):
+        points ``u = z + h`` on the wall and the potential there; ``bottom_weights`` (q,),
+        ``wall_weights`` (s, r): the Gauss weights (m) over ``0..a`` and ``g..h``.
+    """
+    a = finite_vector(half_beam_m, "half_beam_m")
+    d = finite_vector(draft_m, "draft_m", size=a.size)
+    h = positive(depth_m, "depth_m")
+    w = finite_vector(omegas, "omegas")
+    if np.any(a <= 0.0) or np.any(d <= 0.0):
+        raise InputError("half_beam_m", "rectangles need a positive half-beam and draft")
+    if np.any(d >= h):
+        raise InputError("draft_m", f"a section reaches the bottom (draft >= depth {h:g} m)")
+    if w.size == 0 or np.any(w <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    N = int(n_modes)
+    if N < 1:
+        raise InputError("n_modes", "must be at least 1")
+    s_count = a.size
+    gap = h - d                                                   # (s,)
+    nu = w * w / gravity                                          # (n,)
+    k0 = wavenumber(w, h, gravity)                                # (n,)
+    kappa = np.empty((w.size, N + 1), dtype=complex)
+    kappa[:, 0] = -1j * k0
+    kappa[:, 1:] = _evanescent_roots(nu * h, N) / h
+    n_idx = np.arange(N + 1)
+    lam = n_idx[None, :] * math.pi / gap[:, None]                 # (s, N+1)
+
+    # broadcast to (s, n, m, n') for the coupling integrals
+    K = kappa[None, :, :, None]
+    L = lam[:, None, None, :]
+    G = gap[:, None, None, None]
+    coupling = _cos_cos(K, L, G)                                  # I_mn, (s, n, m, n')
+    norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))     # (n, m)
+    gap_integral = np.sin(kappa[None] * gap[:, None, None]) / kappa[None]   # (s, n, m)
+    eps = np.where(n_idx == 0, 1.0, 0.5)
+    A_ = a[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        particular = np.where(n_idx[None, :] == 0,
+                              gap[:, None] ** 2 / 6.0 - A_ ** 2 / 2.0,
+                              (-1.0) ** n_idx[None, :] / np.where(lam == 0, 1.0, lam) ** 2)
+    slope = lam * np.tanh(lam * A_)                               # (s, N+1), 0 for n = 0
+
+    size = 2 * (N + 1)
+    system = np.zeros((s_count, w.size, size, size), dtype=complex)
+    rhs = np.zeros((s_count, w.size, size), dtype=complex)
+    # potential continuity, rows n: sum_m A_m I_mn - eps_n g C_n = P_n
+    system[:, :, :N + 1, :N + 1] = np.swapaxes(coupling, -1, -2)
+    system[:, :, :N + 1, N + 1:] = -(eps[None, :] * gap[:, None])[:, None, :, None] * np.eye(
+        N + 1)[None, None]
+    rhs[:, :, :N + 1] = particular[:, None, :]
+    # velocity, rows m: -kappa_m N_m A_m - sum_n C_n lam_n tanh(lam_n a) I_mn = -(a/g) J_m
+    system[:, :, N + 1:, :N + 1] = (-kappa * norm)[None, :, :, None] * np.eye(N + 1)[None, None]
+    system[:, :, N + 1:, N + 1:] = -coupling * slope[:, None, None, :]
+    rhs[:, :, N + 1:] = -(a / gap)[:, None, None] * gap_integral
+    sol = np.linalg.solve(system, rhs[..., None])[..., 0]
+    A_m, C_n = sol[..., :N + 1], sol[..., N + 1:]                # (s, n, N+1)
+
+    sign = (-1.0) ** n_idx
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean_mode = np.where(n_idx[None, :] == 0, 2.0 * A_,
+                             2.0 * np.tanh(lam * A_) / np.where(lam == 0, 1.0, lam))
+    force = (a * gap - a ** 3 / (3.0 * gap))[:, None] + np.einsum(
+        "snj,sj->sn", C_n * sign, mean_mode)
+    norm0 = 0.5 * h * (1.0 + np.sinh(2.0 * k0 * h) / (2.0 * k0 * h))
+    # A_0 multiplies cosh(k0 u); radiated power on both sides = rho omega k0 |A_0|^2 N_0
+    energy = 2.0 * w[None, :] * k0[None, :] * np.abs(A_m[..., 0]) ** 2 * norm0[None, :]
+
+    t, wt = np.polynomial.legendre.leggauss(_BOTTOM_POINTS)
+    yb = 0.5 * (t + 1.0)                                          # y/a in (0, 1)
+    ratio = _ratio_cosh(lam[:, :, None], yb[None, None, :] * A_[:, :, None], A_[:, :, None])
+    bottom_phi = ((gap[:, None] ** 2 - (yb[None, :] * A_) ** 2) / (2.0 * gap[:, None]))[
+        :, None, :] + np.einsum("snj,sjq->snq", C_n * sign, ratio)
+    tw, ww = np.polynomial.legendre.leggauss(_WALL_POINTS)
+    wall_u = gap[:, None] + 0.5 * (tw + 1.0)[None, :] * d[:, None]          # (s, r)
+    wall_phi = np.einsum("snm,snmr->snr", A_m,
+                         np.cos(kappa[None, :, :, None] * wall_u[:, None, None, :]))
+    return dict(force=force, energy=energy, bottom_y=yb, bottom_phi=bottom_phi,
+                bottom_weights=0.5 * wt, wall_u=wall_u, wall_phi=wall_phi,
+                wall_weights=0.5 * ww[None, :] * d[:, None])
+
+
+@dataclass(frozen=True, eq=False)
+class SectionTable:
+    """The heave radiation of a hull's sections in one depth, tabulated over frequency.
+
+    The radiation solution depends on the frequency of oscillation only, the wave excitation
+    also on the incident wavenumber and direction: tabulating the first on a grid of
+    (encounter) frequencies lets every wave frequency, heading and speed reuse it
+    (:meth:`coefficients` interpolates linearly in frequency; below the grid the lowest
+    entry is used, the quasi-static limit).  Build with :func:`section_table`.
+
+    Attributes
+    ----------
+    depth_m : float
+    omega : ndarray, shape (g,)
+        Frequencies of the table, rad/s (increasing).
+    half_beam_m, draft_m : ndarray, shape (s,)
+        The equivalent rectangles.
+    force : ndarray of complex, shape (s, g)
+        ``P`` of :func:`rectangle_heave`, m^2.
+    bottom_phi : ndarray of complex, shape (s, g, q)
+    wall_phi : ndarray of complex, shape (s, g, r)
+    bottom_y, bottom_weights : ndarray, shape (q,)
+    wall_u, wall_weights : ndarray, shape (s, r)
+    froude_krylov_nz_ds, froude_krylov_y, froude_krylov_z : ndarray, shape (s, p)
+        ``n_z ds`` and the midpoints of the real contours' segments (one side), m.
+    """
+
+    depth_m: float
+    omega: np.ndarray
+    half_beam_m: np.ndarray
+    draft_m: np.ndarray
+    force: np.ndarray
+    bottom_phi: np.ndarray
+    wall_phi: np.ndarray
+    bottom_y: np.ndarray
+    bottom_weights: np.ndarray
+    wall_u: np.ndarray
+    wall_weights: np.ndarray
+    froude_krylov_nz_ds: np.ndarray
+    froude_krylov_y: np.ndarray
+    froude_krylov_z: np.ndarray
+
+    def _interpolate(self, omega):
+        """Indices and weights of ``omega`` (any shape) in the table's frequency grid."""
+        w = np.clip(np.asarray(omega, dtype=float), self.omega[0], self.omega[-1])
+        j1 = np.clip(np.searchsorted(self.omega, w), 1, self.omega.size - 1)
+        j0 = j1 - 1
+        t = (w - self.omega[j0]) / (self.omega[j1] - self.omega[j0])
+        return j0, j1, t
+
+    def coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
+                     rho: float = SEAWATER_DENSITY_KG_M3):
+        """Sectional coefficients and excitation integrals at frequencies ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like, shape (n,)
+            Frequencies of oscillation (encounter), rad/s (> 0).
+        wavenumber_rad_m, heading_sin : array_like, shape (n,)
+            Incident wavenumber in this depth and ``sin(beta)`` for each.
+        rho : float
+            kg/m^3.
+
+        Returns
+        -------
+        tuple of ndarray, each shape (s, n)
+            ``a33`` (kg/m), ``b33`` (kg/(m s)), the Froude-Krylov integral (m) and the
+            diffraction integral (m^2) of the module notes.
+        """
+        w = np.asarray(omega, dtype=float)
+        k = np.asarray(wavenumber_rad_m, dtype=float)
+        s = np.asarray(heading_sin, dtype=float)
+        j0, j1, t = self._interpolate(w)
+
+        def at(table):
+            tt = t.reshape((1, -1) + (1,) * (table.ndim - 2))
+            return (1.0 - tt) * table[:, j0] + tt * table[:, j1]
+
+        force = at(self.force)
+        added = rho * force.real
+        damping = rho * w[None, :] * force.imag
+        h = self.depth_m
+        ks = (k * s)[None, :, None]
+        decay = _cosh_ratio(k[None, :, None], self.froude_krylov_z[:, None, :] + h, h)
+        froude = 2.0 * np.einsum("sp,snp->sn", self.froude_krylov_nz_ds,
+                                 decay * np.cos(ks * self.froude_krylov_y[:, None, :]))
+        a, d = self.half_beam_m, self.draft_m
+        yq = self.bottom_y[None, None, :] * a[:, None, None]                  # (s, 1, q)
+        bottom = a[:, None] * np.einsum("snq,snq,q->sn", at(self.bottom_phi),
+                                        np.cos(ks * yq), self.bottom_weights)
+        bottom_term = -2.0 * bottom * _sinh_ratio(k[None, :], h - d[:, None], h)
+        wall = np.einsum("snr,snr,sr->sn", at(self.wall_phi),
+                         _sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h),
+                         self.wall_weights)
+        wall_term = -2.0 * s[None, :] * np.sin(k[None, :] * s[None, :] * a[:, None]) * wall
+        return added, damping, froude, bottom_term + wall_term
+
+
+def _cosh_ratio(k, u, h):
+    """``cosh(k u) / cosh(k h)`` for ``0 <= u <= h`` without overflow."""
+    return np.exp(k * (u - h)) * (1.0 + np.exp(-2.0 * k * u)) / (1.0 + np.exp(-2.0 * k * h))
+
+
+def _sinh_ratio(k, u, h):
+    """``sinh(k u) / sinh(k h)`` for ``0 <= u <= h`` (``u/h`` as ``k -> 0``)."""
+    kh = np.maximum(k * h, 1e-12)
+    return np.exp(k * (u - h)) * (-np.expm1(-2.0 * k * u)) / (-np.expm1(-2.0 * kh))
+
+
+def _sinh_ratio_cosh(k, u, h):
+    """``cosh(k u) / sinh(k h)`` for ``0 <= u <= h``."""
+    kh = np.maximum(k * h, 1e-12)
+    return np.exp(k * (u - h)) * (1.0 + np.exp(-2.0 * k * u)) / (-np.expm1(-2.0 * kh))
+
+
+def _contours(contour_y, contour_z, depth_m):
+    y = np.atleast_2d(np.asarray(contour_y, dtype=float))
+    z = np.atleast_2d(np.asarray(contour_z, dtype=float))
+    if y.shape != z.shape or y.shape[1] < 2:
+        raise InputError("contour_y", "contours must be arrays of the same shape (s, p >= 2)")
+    if z[0, 0] > z[0, -1]:
+        y, z = y[:, ::-1], z[:, ::-1]
+    if not (np.isfinite(y).all() and np.isfinite(z).all()):
+        raise InputError("contour_y", "contours must be finite")
+    beam = 2.0 * y[:, -1]
+    area = -np.sum((y[:, 1:] - y[:, :-1]) * (z[:, 1:] + z[:, :-1]), axis=1)
+    if np.any(beam <= 0.0) or np.any(area <= 0.0):
+        raise InputError("contour_y", "every section needs a waterline beam and an area")
+    if np.any(-z.min(axis=1) >= depth_m):
+        raise InputError("depth_m", f"a section reaches the bottom (depth {depth_m:g} m)")
+    return y, z, beam, area
+
+
+def default_modes(depth_m: float, half_beam_m) -> int:
+    """Modes for :func:`rectangle_heave`: 10 in shallow water, up to 40 as ``h/a`` grows
+    (the outer modes must resolve the body's half-beam over the depth)."""
+    ratio = float(depth_m) / max(float(np.median(half_beam_m)), 1e-9)
+    return int(np.clip(math.ceil(2.5 * ratio), 10, DEFAULT_MODES))
+
+
+def section_table(contour_y, contour_z, depth_m: float, omegas, *,
+                  gravity: float = GRAVITY_M_S2, n_modes: int | None = None) -> SectionTable:
+    """Tabulate the finite-depth heave radiation of sections (:class:`SectionTable`).
+
+    Parameters
+    ----------
+    contour_y, contour_z : array_like, shape (n_sections, n_points)
+        Port half contours from the keel (``y = 0``) to the waterline (``z = 0``), m.
+    depth_m : float
+        Water depth, m (deeper than every section).
+    omegas : array_like, shape (g,)
+        Increasing frequencies of the table, rad/s (> 0).
+    gravity : float
+        m/s^2.
+    n_modes : int, optional
+        Modes of the expansions; default :func:`default_modes`.
+    """
+    h = positive(depth_m, "depth_m")
+    y, z, beam, area = _contours(contour_y, contour_z, h)
+    w = finite_vector(omegas, "omegas")
+    if w.size < 2 or np.any(np.diff(w) <= 0.0):
+        raise InputError("omegas", "a table needs at least two increasing frequencies")
+    d = np.minimum(area / beam, -z.min(axis=1))   # a bulbous section: as deep as it is
+    a = 0.5 * area / d
+    modes = default_modes(h, a) if n_modes is None else int(n_modes)
+    rad = rectangle_heave(a, d, h, w, gravity=gravity, n_modes=modes)
+    ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
+    return SectionTable(depth_m=h, omega=w, half_beam_m=a, draft_m=d, force=rad["force"],
+                        bottom_phi=rad["bottom_phi"], wall_phi=rad["wall_phi"],
+                        bottom_y=rad["bottom_y"], bottom_weights=rad["bottom_weights"],
+                        wall_u=rad["wall_u"], wall_weights=rad["wall_weights"],
+                        froude_krylov_nz_ds=-(by - ay), froude_krylov_y=0.5 * (ay + by),
+                        froude_krylov_z=0.5 * (az + bz))
+
+
+def finite_depth_section_coefficients(contour_y, contour_z, omegas, depth_m: float, *,
+                                      rho: float = SEAWATER_DENSITY_KG_M3,
+                                      gravity: float = GRAVITY_M_S2, wavenumbers=None,
+                                      wave_heading_sin: float = 0.0,
+                                      n_modes: int | None = None) -> SectionCoefficients:
+    """Heave coefficients and wave-excitation integrals of sections in finite depth.
+
+    Radiation and diffraction on the rectangle of each section's waterline beam and area
+    (:func:`rectangle_heave`; a section fuller below than at the waterline -- a bulb -- takes the
+rectangle of its area and draft); the Froude-Krylov integral on the section's own contour.  Same
+    conventions and result type as :func:`solver.strip.sections.section_coefficients` (the
+    module notes give the finite-depth integrands).
+
+    Parameters
+    ----------
+    contour_y, contour_z : array_like, shape (n_sections, n_points)
+        Port half contours from the keel (``y = 0``) to the waterline (``z = 0``), m.
+    omegas : array_like, shape (n_omega,)
+        Frequencies of oscillation (the encounter frequencies), rad/s.
+    depth_m : float
+        Water depth, m (deeper than every section).
+    rho, gravity : float
+        kg/m^3, m/s^2.
+    wavenumbers : array_like, shape (n_omega,), optional
+        Incident wavenumbers in depth ``h`` for the excitation integrals (default: those of
+        ``omegas`` in this depth).
+    wave_heading_sin : float
+        ``sin(beta)``.
+    n_modes : int, optional
+        Modes of the eigenfunction expansions; default :func:`default_modes`.
+    """
+    rho = positive(rho, "rho")
+    h = positive(depth_m, "depth_m")
+    w = finite_vector(omegas, "omegas")
+    if w.size == 0 or np.any(w <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    order = np.argsort(w)
+    grid = w[order]
+    unique = np.concatenate([[True], np.diff(grid) > 0.0])
+    grid = grid[unique]
+    if grid.size == 1:
+        grid = np.array([grid[0], grid[0] * (1.0 + 1e-9)])
+    table = section_table(contour_y, contour_z, h, grid, gravity=gravity, n_modes=n_modes)
+    k = wavenumber(w, h, gravity) if wavenumbers is None else finite_vector(
+        wavenumbers, "wavenumbers", size=w.size)
+    s = np.full(w.shape, float(wave_heading_sin))
+    added, damping, froude, diffraction = table.coefficients(w, k, s, rho=rho)
+    rad_energy = rho * rectangle_heave(table.half_beam_m, table.draft_m, h, w,
+                                       gravity=gravity, n_modes=default_modes(
+                                           h, table.half_beam_m) if n_modes is None
+                                       else n_modes)["energy"]
+    return SectionCoefficients(
+        omega=w, added_mass=added, damping=damping, damping_energy=rad_energy,
+        irregular=np.zeros(added.shape, dtype=bool),
+        diffraction=None if wavenumbers is None else diffraction,
+        froude_krylov=None if wavenumbers is None else froude,
+        beam_m=2.0 * table.half_beam_m, area_m2=2.0 * table.half_beam_m * table.draft_m)
