@@ -13,6 +13,7 @@ Targets of issue 15: point check with waves <= 5 ms, max_speed <= 50 ms, the win
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 
 import numpy as np
 from timing import timings
@@ -21,7 +22,17 @@ from solver.constants import KNOT_M_S
 from solver.hull import library_hull
 from solver.seakeeping import SeaState, WaveComponent
 from solver.squat import Water, steady_squat
-from solver.ukc import HeelInput, Policy, Site, UkcCase, UkcShip, check_ukc, max_draft, max_speed
+from solver.ukc import (
+    HeelInput,
+    Methods,
+    Policy,
+    Site,
+    UkcCase,
+    UkcShip,
+    check_ukc,
+    max_draft,
+    max_speed,
+)
 from solver.ukc.tide import Constituent, HarmonicTide
 from solver.ukc.transit import RoutePoint, Transit, tidal_window
 
@@ -38,6 +49,11 @@ def main(repeats: int = 30) -> None:
                     waves=sea, heel=HeelInput(turn_radius_m=1500.0),
                     allowances_m=(("survey", 0.2), ("siltation", 0.1)))
     calm = UkcCase(ship=ship, site=Site(depth_m=15.5), policy=policy)
+    closed = replace(waves, methods=Methods(motions="closed_form"))
+    depths = iter(np.linspace(15.0, 25.0, 10_000))
+
+    def fresh_depth():
+        return replace(waves, site=Site(depth_m=float(next(depths)), density_kg_m3=1012.0))
     rng = np.random.default_rng(3)
     route = tuple(RoutePoint(chainage_m=2500.0 * i, charted_depth_m=float(d),
                              speed_m_s=float(v) * KNOT_M_S)
@@ -52,6 +68,9 @@ def main(repeats: int = 30) -> None:
         ("reference: one steady squat (warm)", timings(
             lambda: steady_squat(hull, 5.0, water), repeats)),
         ("point check, waves + heel + allowances", timings(lambda: check_ukc(waves), repeats)),
+        ("  same, closed-form motions", timings(lambda: check_ukc(closed), repeats)),
+        ("  same, new depth (section table built)", timings(
+            lambda: check_ukc(fresh_depth()), max(repeats // 3, 3))),
         ("point check, calm", timings(lambda: check_ukc(calm), repeats)),
         ("max_speed_kn (waves)", timings(lambda: max_speed(waves), max(repeats // 3, 3))),
         ("max_draft_m (calm)", timings(lambda: max_draft(calm), max(repeats // 3, 3))),

@@ -3,9 +3,9 @@
 Independent references: Frank's close-fit source method in deep water
 (:mod:`solver.strip.sections`, another method and Green function), the radiated-energy
 damping (the far field alone), the squeeze-film limit of a small keel clearance
-(``a33 -> rho B^3 / (12 (h - d))``, Flagg & Newman 1971), and the long-wave limits of
-heave and pitch.  The comparison with a 3-D panel code (Capytaine) is in
-``tests/test_seakeeping_capytaine.py``.
+(``a33 -> rho B^3 / (12 (h - d))``, the lubrication limit of the flow under a flat
+bottom), and the long-wave limits of heave and pitch.  The comparison with a 3-D panel
+code (Capytaine) is in ``tests/test_seakeeping_capytaine.py``.
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ def test_modes_converge_in_shallow_water():
 
 def test_small_keel_clearance_gives_the_squeeze_film_added_mass():
     """As the gap ``h - d`` under a flat bottom closes, ``a33 -> rho B^3 / (12 (h - d))``
-    (the flow squeezed out from under the keel; Flagg & Newman 1971): the excess over it is
+    (the flow squeezed out from under the keel, the lubrication limit): the excess over it is
     the flow round the bilges and outside, of relative order ``(h - d)/B``, so it halves
     (within 25 %) each time the gap halves, and is under 5 % at ``(h - d)/B = 1/400``."""
     a, d = 10.0, 10.0
@@ -155,3 +155,22 @@ def test_section_coefficients_keep_the_deep_water_result_type():
     long = finite_depth_section_coefficients(y[None], z[None], [0.01], 3.0,
                                              wavenumbers=wavenumber([0.01], 3.0))
     assert long.froude_krylov[0, 0].real == pytest.approx(-2.0, rel=1e-3)
+
+
+def test_deep_water_is_taken_at_ten_drafts_close_to_franks_strip_theory():
+    """1,000 m of water: the section table is built at 10 drafts (``strip_section_table``,
+    to the 2 % grid), the waves keep their depth.  Against STF with Frank's deep-water
+    sections, Wigley 100 m, head seas at rest: heave within 6 % for lambda/L 1-3, pitch
+    0-12 % high (the capped depth's smaller added mass in long waves: the safe side)."""
+    from solver.seakeeping.strip_theory import strip_section_table
+
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = strip_section_table(hull, 1000.0)
+    assert table.depth_m == pytest.approx(62.5, rel=0.01)   # on the 2 % depth grid
+    k = 2 * np.pi / (np.array([1.0, 1.25, 1.5, 2.0, 3.0]) * 100.0)
+    w = np.sqrt(G * k)
+    deep = strip_theory_motions(hull, 0.0, w, math.pi)
+    heave, pitch = strip_raos(hull, table, 0.0, w, [math.pi], depth_m=1000.0)
+    np.testing.assert_allclose(np.abs(heave[:, 0]) / np.abs(deep.heave), 1.0, atol=0.06)
+    ratio = np.abs(pitch[:, 0]) / np.abs(deep.pitch)
+    assert np.all((ratio > 0.99) & (ratio < 1.12)), ratio

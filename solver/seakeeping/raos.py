@@ -146,3 +146,70 @@ def heading_to_beta_deg(heading_deg: float, direction_deg: float) -> float:
     (beam seas from starboard, travelling to port).
     """
     return math.fmod(math.fmod(heading_deg - direction_deg + 180.0, 360.0) + 360.0, 360.0)
+
+
+def rao_table_from_dataset(ds, *, body: int = 0, x_offset_m: float = 0.0,
+                           source: str = "3-D panel wave run") -> RaoTable:
+    """The heave, pitch and roll RAOs of one body of a panel wave run as a :class:`RaoTable`.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A wave run's dataset with motions (:func:`solver.panel.dataset.wave_dataset`:
+        ``RAO[omega, heading, radiating_dof]``, ``wave_omega[omega, heading]``,
+        ``reference_point[body, space_coordinate]``; attrs ``speed_m_s``).  With forward
+        speed its ``omega`` is the encounter frequency: each heading's RAOs are put on the
+        wave frequencies of the first heading (linear interpolation in wave frequency).
+    body : int
+        Which body (ship) of the run.
+    x_offset_m : float
+        Where the run's ``x = 0`` lies, m forward of this ship's AP (the run places the
+        first ship's submerged midships at the origin).
+    source : str
+
+    Returns
+    -------
+    RaoTable
+        Phases as the run's (to the wave crest at the run's origin: common to all three
+        motions, so they drop out of the keel-point motion).
+    """
+    if "RAO" not in ds:
+        raise InputError("wave_run", "the wave run has no motions (RAO) to take")
+    dofs = [str(d) for d in ds["radiating_dof"].values]
+    names = [str(n) for n in ds["body"].values] if "body" in ds.coords else []
+    if not 0 <= body < max(len(names), 1):
+        raise InputError("wave_run", f"the run has no body {body}")
+    prefix = f"{names[body]}__" if len(names) > 1 else ""
+
+    def mode(name: str) -> np.ndarray:
+        label = prefix + name
+        if label not in dofs:
+            raise InputError("wave_run", f"the run has no {label} motion")
+        return ds["RAO"].sel(radiating_dof=label).transpose("omega", "heading").values
+
+    heave, pitch, roll = mode("heave"), mode("pitch"), mode("roll")
+    wave_omega = ds["wave_omega"].transpose("omega", "heading").values
+    beta = np.degrees(ds["heading"].values.astype(float))
+    beta = np.mod(beta, 360.0)
+    roll_sign = 1.0
+    if np.all(beta >= 180.0) and np.any(beta > 180.0):
+        beta = np.mod(360.0 - beta, 360.0)         # waves from port only: their mirror image
+        roll_sign = -1.0
+    order = np.argsort(beta)
+    beta, heave, pitch, roll, wave_omega = (beta[order], heave[:, order], pitch[:, order],
+                                            roll_sign * roll[:, order], wave_omega[:, order])
+    grid = np.sort(wave_omega[:, 0])
+
+    def on_grid(values: np.ndarray) -> np.ndarray:
+        out = np.empty((grid.size, values.shape[1]), dtype=complex)
+        for j in range(values.shape[1]):     # per heading (a handful): its own frequencies
+            w = wave_omega[:, j]
+            idx = np.argsort(w)
+            out[:, j] = (np.interp(grid, w[idx], values[idx, j].real)
+                         + 1j * np.interp(grid, w[idx], values[idx, j].imag))
+        return out
+
+    reference = ds["reference_point"].values[body]
+    return RaoTable(grid, beta, on_grid(heave), on_grid(pitch), on_grid(roll),
+                    x_ref_m=float(reference[0]) + float(x_offset_m),
+                    speed_m_s=float(ds.attrs.get("speed_m_s", 0.0)), source=source)

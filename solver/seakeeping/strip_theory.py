@@ -20,28 +20,60 @@ import numpy as np
 
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
-from solver.strip.finite_depth import SectionTable, section_table
+from solver.strip.finite_depth import MAX_NU_H, SectionTable, section_table
 from solver.strip.stf import StripHull, strip_raos_at
 
 SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28; "
-          "sections as rectangles by eigenfunction matching, Black, Mei & Bray 1971); roll "
+          "sections as rectangles by eigenfunction matching, Mei & Black 1969); roll "
           "by Jensen, Mansour & Olsen 2004")
 
 COARSE_FREQUENCIES = 40
 """Frequencies at which heave and pitch are solved for a sea state's grid (interpolated)."""
 
-TABLE_FREQUENCIES = 48
-"""Frequencies of a hull's section table (geometric, 0.05 to 14 ``sqrt(g/L)``)."""
+TABLE_FREQUENCIES = 24
+"""Frequencies of a hull's section table (geometric, 0.05 to 14 ``sqrt(g/L)``; 24 against
+48 moved the keel-point sigma of the Capytaine comparison by less than 0.5 %)."""
+
+STRIP_STATIONS = 20
+"""Strips of a hull for the motions (20 against 30: the same 0.5 %)."""
+
+DEEP_DEPTH_OVER_DRAFT = 10.0
+"""Depth (in drafts) beyond which the sections' coefficients are those at this depth."""
+
+DEPTH_GRID_RATIO = 1.02
+"""The sections' coefficients are taken at the depth of a geometric grid of this ratio
+nearest to the water depth (the waves keep the true depth), so that the checks of a transit
+and of the searches share a few tables; 1 % in depth moves the coefficients far less than
+the method's own error."""
+
+
+def table_depth_m(depth_m: float, draft_m: float) -> float:
+    """The depth at which the section table for ``depth_m`` is built: the nearest node of
+    the :data:`DEPTH_GRID_RATIO` grid (deeper than 1.02 drafts), capped at
+    :data:`DEEP_DEPTH_OVER_DRAFT` drafts."""
+    depth = min(float(depth_m), DEEP_DEPTH_OVER_DRAFT * draft_m)
+    step = math.log(DEPTH_GRID_RATIO)
+    snapped = math.exp(round(math.log(depth) / step) * step)
+    return snapped if snapped > 1.02 * draft_m else depth
 
 
 def strip_section_table(hull: StripHull, depth_m: float,
                         gravity: float = GRAVITY_M_S2) -> SectionTable:
-    """The section table of ``hull`` in ``depth_m`` on the frequencies the motions need:
-    ``0.05-14 sqrt(g/L)`` (``lambda/L`` from about 0.03 to beyond any sea; above, the heave
-    and pitch excitation of a ship has vanished)."""
+    """The section table of ``hull`` in ``depth_m`` on the frequencies the motions need.
+
+    Frequencies ``0.05-14 sqrt(g/L)`` (``lambda/L`` from about 0.03 to beyond any sea;
+    above, the heave and pitch excitation of a ship has vanished), capped where
+    ``omega^2 h / g`` reaches :data:`solver.strip.finite_depth.MAX_NU_H`, at the depth
+    :func:`table_depth_m`: water deeper than :data:`DEEP_DEPTH_OVER_DRAFT` drafts is taken
+    at that depth (there the sections' added mass and damping are within about 3 % of the
+    deep-water ones at ``K B/2 >= 0.3``: tests); the incident wave keeps the true depth.
+    """
+    draft = float(-np.min(hull.contour_z))
+    depth = table_depth_m(depth_m, draft)
     scale = math.sqrt(gravity / hull.length_m)
-    omegas = np.geomspace(0.05 * scale, 14.0 * scale, TABLE_FREQUENCIES)
-    return section_table(hull.contour_y, hull.contour_z, depth_m, omegas, gravity=gravity)
+    top = min(14.0 * scale, 0.999 * math.sqrt(MAX_NU_H * gravity / depth))
+    omegas = np.geomspace(min(0.05 * scale, 0.5 * top), top, TABLE_FREQUENCIES)
+    return section_table(hull.contour_y, hull.contour_z, depth, omegas, gravity=gravity)
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,6 +90,9 @@ class StripTheoryRaos:
         ``hull``'s sections in the water depth (:func:`strip_section_table`).
     speed_m_s : float
         m/s.
+    depth_m : float, optional
+        The water depth (when the table was built at a capped depth, deep water); default
+        the table's.
     vcg_m : float, optional
         Height of the centre of gravity above the waterline, m (the pitch restoring);
         default that of the centre of buoyancy.
@@ -68,6 +103,7 @@ class StripTheoryRaos:
     hull: StripHull
     table: SectionTable
     speed_m_s: float
+    depth_m: float | None = None
     vcg_m: float | None = None
     rho: float = SEAWATER_DENSITY_KG_M3
     gravity: float = GRAVITY_M_S2
@@ -124,7 +160,7 @@ class StripTheoryRaos:
         else:
             heave, pitch = self._heave_pitch(w.ravel(), beta.ravel())
             heave, pitch = heave.reshape(w.shape), pitch.reshape(w.shape)
-        roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self.table.depth_m,
+        roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self._depth,
                                 self.gravity).roll
         return Raos(omega=w, beta=beta, omega_e=np.asarray(omega_e, dtype=float),
                     heave=heave, pitch=pitch, roll=roll, x_ref_m=self.ship.x_ref_m)
@@ -132,4 +168,9 @@ class StripTheoryRaos:
     def _heave_pitch(self, omega, beta):
         return strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
                              rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
-                             vcg_m=self.vcg_m, radius_of_gyration_m=self.ship.pitch_radius)
+                             vcg_m=self.vcg_m, radius_of_gyration_m=self.ship.pitch_radius,
+                             depth_m=self._depth)
+
+    @property
+    def _depth(self) -> float:
+        return self.table.depth_m if self.depth_m is None else self.depth_m

@@ -8,8 +8,8 @@ rectangle of the same waterline beam ``B`` and area ``S`` (draft ``d = S/B``: th
 displacement and the waterplane are kept, and with them the restoring and the Froude-Krylov
 force; a bulbous section, ``S/B`` deeper than the section, takes its own draft and the beam
 ``S/d``), whose radiation problem in depth ``h`` is solved exactly by matched eigenfunction
-expansions (Black, Mei & Bray 1971; Sabuncu & Calisal 1981; the heave case of Zheng, You &
-Shen 2004, sec 2).
+expansions (the method of Mei & Black 1969 for rectangles in finite depth, applied to the
+heave radiation problem as in Black, Mei & Bray 1971).
 
 The problem (time factor ``exp(-i omega t)``, ``y`` across, ``z`` up from the still
 waterline, ``u = z + h`` up from the bottom, unit heave velocity, ``nu = omega^2/g``)
@@ -70,6 +70,9 @@ from solver.validation import finite_vector, positive
 DEFAULT_MODES = 40
 """Modes in each region (the tests show the convergence)."""
 
+MAX_NU_H = 300.0
+"""Largest ``omega^2 h / g`` taken (``cosh k_0 h`` stays far from overflow)."""
+
 _BOTTOM_POINTS = 12
 _WALL_POINTS = 6
 
@@ -100,14 +103,24 @@ def _evanescent_roots(nu_h: np.ndarray, n_modes: int) -> np.ndarray:
     return 0.5 * (lo + hi)
 
 
-def _cos_cos(p, q, length):
-    """``int_0^length cos(p u) cos(q u) du`` for complex ``p`` and real ``q`` (broadcast)."""
-    s = p - q
-    t = p + q
+def _gap_coupling(kappa, lam, gap):
+    """``I_mn = int_0^g cos(kappa_m u) cos(lambda_n u) du`` with ``lambda_n = n pi / g``.
+
+    Since ``sin(lambda_n g) = 0``: ``I_mn = (-1)^n kappa_m sin(kappa_m g) / (kappa_m^2 -
+    lambda_n^2)``, and ``g/2`` (``g`` for ``n = 0``) where ``kappa_m = lambda_n``.
+
+    Shapes: ``kappa`` (n_omega, m), ``lam`` (s, n'), ``gap`` (s,) -> (s, n_omega, m, n').
+    """
+    K = kappa[None, :, :, None]
+    L = lam[:, None, None, :]
+    sign = np.where(np.arange(lam.shape[1]) % 2 == 0, 1.0, -1.0)
+    denominator = K * K - L * L
+    degenerate = np.abs(denominator) < 1e-12 * (np.abs(K) ** 2 + L * L + 1e-300)
     with np.errstate(divide="ignore", invalid="ignore"):
-        a = np.where(np.abs(s) > 1e-12, np.sin(s * length) / np.where(s == 0, 1, s), length)
-        b = np.where(np.abs(t) > 1e-12, np.sin(t * length) / np.where(t == 0, 1, t), length)
-    return 0.5 * (a + b)
+        value = sign * K * np.sin(K * gap[:, None, None, None]) / np.where(degenerate, 1.0,
+                                                                          denominator)
+    limit = np.where(L == 0.0, 1.0, 0.5) * gap[:, None, None, None]
+    return np.where(degenerate, limit, value)
 
 
 def _ratio_cosh(lam, y, a):
@@ -158,6 +171,9 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
     N = int(n_modes)
     if N < 1:
         raise InputError("n_modes", "must be at least 1")
+    if float(w.max()) ** 2 / gravity * h > MAX_NU_H:
+        raise InputError("omegas", f"omega^2 h / g above {MAX_NU_H:g}: the water is deep for "
+                         "these waves (use the deep-water sections)")
     s_count = a.size
     gap = h - d                                                   # (s,)
     nu = w * w / gravity                                          # (n,)
@@ -168,11 +184,7 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
     n_idx = np.arange(N + 1)
     lam = n_idx[None, :] * math.pi / gap[:, None]                 # (s, N+1)
 
-    # broadcast to (s, n, m, n') for the coupling integrals
-    K = kappa[None, :, :, None]
-    L = lam[:, None, None, :]
-    G = gap[:, None, None, None]
-    coupling = _cos_cos(K, L, G)                                  # I_mn, (s, n, m, n')
+    coupling = _gap_coupling(kappa, lam, gap)                     # I_mn, (s, n, m, n')
     norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))     # (n, m)
     gap_integral = np.sin(kappa[None] * gap[:, None, None]) / kappa[None]   # (s, n, m)
     eps = np.where(n_idx == 0, 1.0, 0.5)

@@ -450,7 +450,8 @@ def _equations_of_motion(hull: StripHull, w, k, we, beta, U: float, a, b, froude
 def strip_raos(hull: StripHull, table, speed_m_s: float, omegas, betas_rad, *,
                rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
                lcg_m: float | None = None, vcg_m: float | None = None,
-               radius_of_gyration_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+               radius_of_gyration_m: float | None = None,
+               depth_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Heave and pitch RAOs in finite depth on a grid of wave frequencies and directions.
 
     The equations of :func:`strip_theory_motions` for every ``(omega, beta)`` at once, with
@@ -475,6 +476,9 @@ def strip_raos(hull: StripHull, table, speed_m_s: float, omegas, betas_rad, *,
         Wave directions relative to the ship (``pi`` head seas).
     rho, g, mass_kg, lcg_m, vcg_m, radius_of_gyration_m
         As :func:`strip_theory_motions`.
+    depth_m : float, optional
+        Depth of the incident waves when deeper than the table's (a table built at a capped
+        depth for deep water); default the table's.
 
     Returns
     -------
@@ -491,19 +495,21 @@ def strip_raos(hull: StripHull, table, speed_m_s: float, omegas, betas_rad, *,
     w, beta = (a.ravel() for a in np.meshgrid(w1, b1, indexing="ij"))
     heave, pitch = strip_raos_at(hull, table, U, w, beta, rho=rho, g=g, mass_kg=mass_kg,
                                  lcg_m=lcg_m, vcg_m=vcg_m,
-                                 radius_of_gyration_m=radius_of_gyration_m)
+                                 radius_of_gyration_m=radius_of_gyration_m, depth_m=depth_m)
     return heave.reshape(w1.size, b1.size), pitch.reshape(w1.size, b1.size)
 
 
 def strip_raos_at(hull: StripHull, table, speed_m_s: float, omega, beta, *,
                   rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
                   lcg_m: float | None = None, vcg_m: float | None = None,
-                  radius_of_gyration_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`strip_raos` at pairs ``(omega[i], beta[i])`` (flat arrays of one shape)."""
+                  radius_of_gyration_m: float | None = None,
+                  depth_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`strip_raos` at pairs ``(omega[i], beta[i])`` (flat arrays of one shape);
+    ``depth_m`` the depth of the incident waves when deeper than the table's."""
     U = float(speed_m_s)
     w = np.asarray(omega, dtype=float).ravel()
     beta = np.broadcast_to(np.asarray(beta, dtype=float), np.shape(omega)).ravel()
-    depth = table.depth_m
+    depth = table.depth_m if depth_m is None else max(float(depth_m), table.depth_m)
     k = wavenumber(w, depth, g)
     we_signed = w - k * U * np.cos(beta)
     backwards = we_signed < 0.0

@@ -60,7 +60,7 @@ DRAFT_STEP_M = 0.01
 SPEED_TABLE_FROM_KN = 3.0
 KEEL_SCAN_POINTS = 41
 SQUAT_METHODS = ("slender_body", "envelope", *FORMULAS)
-MOTION_METHODS = ("fast", "strip_theory", "closed_form", "dvk")
+MOTION_METHODS = ("fast", "strip_theory", "closed_form", "panel", "dvk")
 SLENDER_BODY_SOURCE = ("Tuck 1966 (subcritical), Tuck 1967 (supercritical); canals by images; "
                        "dredged channels after Beck, Newman & Tuck 1975")
 PASSING_SOURCE = "Gourlay 2009 (two ships passing in shallow water, eq 3, 18)"
@@ -190,11 +190,15 @@ class Methods:
     ``motions``: spectral keel-point statistics with the RAOs of ``strip_theory`` (heave and
     pitch by strip theory in the water depth, roll by the closed form), ``closed_form``
     (Jensen, Mansour & Olsen 2004 with the finite-depth incident wave) or ``fast`` (strip
-    theory where the hull's sections allow it, else the closed form); or ``dvk`` (the
+    theory where the hull's sections allow it, else the closed form), ``panel`` (the RAO
+    table ``raos`` of a 3-D wave run of this ship, run once and reused); or ``dvk`` (the
     Finnish calculator's regular-wave pitch allowance)."""
 
     squat: str = "slender_body"
     motions: str = "fast"
+    raos: object | None = field(default=None, compare=False)
+    """``motions = "panel"``: the RAO table of a 3-D wave run of this ship
+    (:func:`solver.seakeeping.raos.rao_table_from_dataset`)."""
 
     def __post_init__(self):
         if self.squat not in SQUAT_METHODS:
@@ -203,6 +207,9 @@ class Methods:
         if self.motions not in MOTION_METHODS:
             raise InputError("methods.motions", f"must be one of {', '.join(MOTION_METHODS)} "
                              f"(got {self.motions!r})")
+        if self.motions == "panel" and not callable(getattr(self.raos, "at", None)):
+            raise InputError("methods.wave_run_id", "the panel motions need the RAO table of "
+                             "a wave run of this ship")
 
 
 @dataclass(frozen=True)
@@ -495,6 +502,8 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
     raos = None
     if case.methods.motions in ("fast", "strip_theory"):
         raos = _strip_raos(case, hull, motion_ship, speed, water, kg, warnings)
+    elif case.methods.motions == "panel":
+        raos = case.methods.raos
     motion = keel_motion(motion_ship, waves, speed, case.ship.heading_deg,
                          points.x, points.y, case.policy.exposure_s, raos=raos)
     sigma = np.asarray(motion.sigma_m, dtype=float)
@@ -521,7 +530,12 @@ def _strip_raos(case: UkcCase, hull: SectionHull, motion_ship, speed: float, wat
                 kg: float | None, warnings: list[str]):
     """Strip-theory RAOs of this hull in this depth (the sections and their finite-depth
     table cached on the ship), or ``None`` for the closed form where ``fast`` allows it."""
-    from solver.seakeeping.strip_theory import StripTheoryRaos, strip_section_table
+    from solver.seakeeping.strip_theory import (
+        STRIP_STATIONS,
+        StripTheoryRaos,
+        strip_section_table,
+        table_depth_m,
+    )
     from solver.strip import strip_hull_from_section_hull
 
     ship = case.ship
@@ -532,12 +546,14 @@ def _strip_raos(case: UkcCase, hull: SectionHull, motion_ship, speed: float, wat
             raise strips
         if strips is None:
             try:
-                strips = strip_hull_from_section_hull(hull, waterline_only=True)
+                strips = strip_hull_from_section_hull(hull, STRIP_STATIONS,
+                                                      waterline_only=True)
             except InputError as error:
                 ship.floated[key] = error
                 raise
             ship.floated[key] = strips
-        table_key = ("strip_table", id(hull), round(water.depth_m, 6))
+        draft = float(-strips.contour_z.min())
+        table_key = ("strip_table", id(hull), table_depth_m(water.depth_m, draft))
         table = ship.floated.get(table_key)
         if table is None:
             table = strip_section_table(strips, water.depth_m, water.gravity_m_s2)
@@ -550,13 +566,13 @@ def _strip_raos(case: UkcCase, hull: SectionHull, motion_ship, speed: float, wat
                         f"({error.reason})")
         return None
     vcg = None if kg is None else kg - hull.hydrostatics.draft_m
-    return StripTheoryRaos(motion_ship, strips, table, speed, vcg_m=vcg,
+    return StripTheoryRaos(motion_ship, strips, table, speed, depth_m=water.depth_m, vcg_m=vcg,
                            rho=water.density_kg_m3, gravity=water.gravity_m_s2)
 
 
 # ============================================================================= the check
 def _evaluate(case: UkcCase, hull: SectionHull, drafts: tuple[float, float],
-              speed: float) -> UkcResult:
+              speed: float, motion_hull: SectionHull | None = None) -> UkcResult:
     ship, site, policy = case.ship, case.site, case.policy
     warnings: list[str] = []
     defaults: list[str] = []
@@ -593,7 +609,8 @@ def _evaluate(case: UkcCase, hull: SectionHull, drafts: tuple[float, float],
         heel_drop[is_bilge] = bilge_drop_m(heel, np.abs(points.y[is_bilge]).max(),
                                            float(hull.keel_depth_at(points.x[2])), radius or 0.0)
     motion, motion_method, motion_source, motion_warnings = wave_term(
-        case, hull, speed, water, points, gm_kg, defaults)
+        case, hull if motion_hull is None else motion_hull, speed, water, points, gm_kg,
+        defaults)
     warnings.extend(motion_warnings)
     fixed = [(name, non_negative(value, f"allowances_m.{name}"))
              for name, value in case.allowances_m]
@@ -694,9 +711,15 @@ def check_ukc(case: UkcCase, speed_m_s: float | None = None,
     return _evaluate(case, hull, drafts, speed)
 
 
-def _passes(case: UkcCase, speed: float, drafts=None) -> bool:
+def _passes(case: UkcCase, speed: float, drafts=None, nominal_motions: bool = False) -> bool:
+    """Whether the check passes; ``nominal_motions``: the wave response of the ship at her
+    requested drafts (a search's trial drafts then reuse its RAOs)."""
     try:
-        return check_ukc(case, speed, drafts).passes
+        if not nominal_motions or case.waves is None:
+            return check_ukc(case, speed, drafts).passes
+        hull = hull_at_drafts(case.ship, *drafts)
+        nominal = hull_at_drafts(case.ship, *case.ship.drafts())
+        return _evaluate(case, hull, drafts, speed, motion_hull=nominal).passes
     except PhysicsError:
         return False  # aground, transcritical, unstable: not a passing condition
 
@@ -733,14 +756,23 @@ def max_speed(case: UkcCase, upper_kn: float | None = None) -> float | None:
 
 def max_draft(case: UkcCase) -> float | None:
     """Deepest mean sailing draft (the requested trim kept; 0.01-m grid) at which the check
-    passes at the requested speed, m (``None`` if even a draft of 0.3 T fails)."""
+    passes at the requested speed, m (``None`` if even a draft of 0.3 T fails).
+
+    The net UKC falls as the draft grows, so the grid is bisected.  With waves, the trial
+    drafts take the wave response of the ship at her requested drafts (the RAOs change
+    little over the search and are not rebuilt at each step); the answer is then checked in
+    full at its own draft and lowered by 0.01 m until it passes.
+    """
     aft, fwd = case.ship.drafts()
     trim = fwd - aft
     mean = 0.5 * (aft + fwd)
     depth = case.site.depth_m
 
+    def drafts(m: float) -> tuple[float, float]:
+        return (m - 0.5 * trim, m + 0.5 * trim)
+
     def passes(m: float) -> bool:
-        return _passes(case, case.ship.speed_m_s, (m - 0.5 * trim, m + 0.5 * trim))
+        return _passes(case, case.ship.speed_m_s, drafts(m), nominal_motions=True)
 
     lo = max(0.3 * mean, 0.5 * abs(trim) + DRAFT_STEP_M)
     if not passes(lo):
@@ -748,14 +780,28 @@ def max_draft(case: UkcCase) -> float | None:
     hi = depth - 0.5 * abs(trim)
     lo_n, hi_n = int(math.ceil(lo / DRAFT_STEP_M)), int(math.floor(hi / DRAFT_STEP_M))
     if passes(hi_n * DRAFT_STEP_M):
-        return round(hi_n * DRAFT_STEP_M, 2)
+        lo_n = hi_n
     while hi_n - lo_n > 1:
         mid = (lo_n + hi_n) // 2
         if passes(mid * DRAFT_STEP_M):
             lo_n = mid
         else:
             hi_n = mid
+    if case.waves is not None:
+        floor_n = int(math.ceil(lo / DRAFT_STEP_M))
+        for _ in range(MAX_DRAFT_VERIFY_STEPS):
+            if lo_n < floor_n:
+                return None
+            if _passes(case, case.ship.speed_m_s, drafts(lo_n * DRAFT_STEP_M)):
+                break
+            lo_n -= 1
+        else:
+            return None
     return round(lo_n * DRAFT_STEP_M, 2)
+
+
+MAX_DRAFT_VERIFY_STEPS = 50
+"""Steps of 0.01 m by which :func:`max_draft` lowers an answer that fails in full."""
 
 
 def speed_table(case: UkcCase, step_kn: float = 1.0) -> list[tuple[float, float | None, str]]:
