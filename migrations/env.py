@@ -4,7 +4,8 @@ The database comes, in this order, from a connection handed over by ``app.db.mig
 (``config.attributes["connection"]``), from the ``sqlalchemy.url`` option, or from the service
 settings (``UKC_DATABASE_URL``, else SQLite under ``UKC_DATA_DIR``).  SQLite migrations run in
 batch mode (table copy) where ALTER is not supported, and inside one transaction like
-PostgreSQL's.
+PostgreSQL's.  Every online migration first takes the migration lock
+(``app.db.migrate.serialise_migrations``), so concurrent migrators run one after the other.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from sqlalchemy.engine import Connection
 
 from app.core.config import get_settings
 from app.db.engine import make_engine
+from app.db.migrate import migration_connection, serialise_migrations
 from app.models import Base
 
 config = context.config
@@ -33,6 +35,7 @@ def run_with(connection: Connection) -> None:
         compare_type=True,
     )
     with context.begin_transaction():
+        serialise_migrations(connection)
         context.run_migrations()
 
 
@@ -51,7 +54,7 @@ def run_online() -> None:
         return
     engine = make_engine(database_url())
     try:
-        with engine.connect() as connection:
+        with migration_connection(engine) as connection:
             run_with(connection)
             connection.commit()
     finally:

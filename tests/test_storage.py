@@ -38,6 +38,7 @@ from app.db.migrate import (
     upgrade_database,
 )
 from app.models import ApiKey, Base, Encounter, Job, Ship
+from tests.conftest import BACKENDS
 
 TABLES = {"api_keys", "encounters", "jobs", "ships", "ukc_checks", "workers",
           "readiness_probe"}
@@ -173,6 +174,44 @@ def test_db_commands_from_another_directory(database_url, tmp_path):
     assert run.returncode == 0, run.stderr
     assert "at base" in run.stdout
     assert not TABLES & table_names(database_url)
+
+
+@pytest.fixture(params=BACKENDS)
+def fresh_database_url(request, tmp_path):
+    """A database that does not exist yet: a SQLite file, or a PostgreSQL database of its own
+    (``ukc_migrate_race_<random>``, created empty on the test server, dropped afterwards)."""
+    if request.param == "sqlite":
+        yield f"sqlite:///{tmp_path / 'race' / 'ukc.db'}"
+        return
+    server_url = os.environ.get("UKC_TEST_POSTGRES_URL")
+    if not server_url:
+        pytest.skip("UKC_TEST_POSTGRES_URL not set: PostgreSQL suite skipped")
+    name = f"ukc_migrate_race_{uuid.uuid4().hex[:12]}"
+    admin = make_engine(server_url, isolation_level="AUTOCOMMIT")
+    with admin.connect() as connection:
+        connection.exec_driver_sql(f'CREATE DATABASE "{name}"')
+    try:
+        yield normalize_url(server_url).set(database=name).render_as_string(hide_password=False)
+    finally:
+        with admin.connect() as connection:
+            connection.exec_driver_sql(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
+        admin.dispose()
+
+
+def test_concurrent_upgrades_of_a_fresh_database_all_succeed(fresh_database_url, tmp_path):
+    """Five replicas starting at once each run ``ukc db upgrade``: the migration lock makes them
+    take turns (before it, 11 of 20 failed over four rounds on PostgreSQL with UniqueViolation,
+    and 3 of 15 on SQLite with "database is locked")."""
+    environment = {k: v for k, v in os.environ.items() if not k.startswith("UKC_")}
+    environment["UKC_DATABASE_URL"] = fresh_database_url
+    runs = [subprocess.Popen([sys.executable, "-m", "app.cli", "db", "upgrade"], cwd=tmp_path,
+                             env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True) for _ in range(5)]
+    outcomes = [(run.wait(timeout=600), *run.communicate()) for run in runs]  # hang guard
+    assert [code for code, _, _ in outcomes] == [0] * 5, [err for _, _, err in outcomes]
+    assert all(f"revision {head_revision()} (head)" in out for _, out, _ in outcomes)
+    assert current_revision(fresh_database_url) == head_revision()
+    assert TABLES <= table_names(fresh_database_url)
 
 
 def test_db_upgrade_default_is_sqlite_under_the_data_dir(tmp_path):

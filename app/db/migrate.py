@@ -5,6 +5,13 @@ is installed with ``app`` and found through ``importlib.resources``; in a source
 editable install predates that package, the ``migrations/`` directory beside ``app/`` is used.
 Each command runs inside one transaction (SQLite included), so a failing migration leaves the
 schema as it was.
+
+Migrations are serialised, so every replica of the service may migrate at start: on PostgreSQL
+the migration transaction first takes a transaction-level advisory lock
+(``pg_advisory_xact_lock``, key ``MIGRATION_LOCK_KEY`` and the schema migrated), released when
+it commits or rolls back — hence only once its schema is visible to the next migrator, which
+then finds the database at head and does nothing; on SQLite the transaction begins with
+``BEGIN IMMEDIATE`` (the database's write lock, waited for up to the busy timeout).
 """
 
 from __future__ import annotations
@@ -16,10 +23,15 @@ from alembic import command
 from alembic.config import Config
 from alembic.runtime.migration import MigrationContext
 from alembic.script import ScriptDirectory
-from sqlalchemy import Engine
+from sqlalchemy import Connection, Engine, text
 from sqlalchemy.engine import URL
 
 from app.db.engine import make_engine, normalize_url
+
+MIGRATION_LOCK_KEY = 0x756B63  # "ukc": the advisory-lock class of schema migrations
+"""First key of the PostgreSQL advisory lock serialising migrations; the second is a hash of
+the schema migrated, so migrations of different schemas of one database do not wait for each
+other."""
 
 
 def migrations_directory() -> Path:
@@ -50,11 +62,31 @@ def head_revision() -> str | None:
     return ScriptDirectory.from_config(alembic_config()).get_current_head()
 
 
+def migration_connection(engine: Engine) -> Connection:
+    """A connection of ``engine`` for migrations: on SQLite its transactions begin with
+    ``BEGIN IMMEDIATE`` (so two migrators never both read, then both fail to write)."""
+    return engine.connect().execution_options(sqlite_immediate=True)
+
+
+def serialise_migrations(connection: Connection) -> None:
+    """Wait for, then hold until the end of ``connection``'s transaction, the lock that only one
+    migration of the schema holds at a time.
+
+    On PostgreSQL: ``pg_advisory_xact_lock(MIGRATION_LOCK_KEY, hashtext(current_schema()))``.
+    On SQLite nothing is done here: a ``migration_connection`` holds the write lock from
+    ``BEGIN``.  Call it before reading the revision the database is at.
+    """
+    if connection.dialect.name == "postgresql":
+        connection.execute(text("SELECT pg_advisory_xact_lock(:key, "
+                                "hashtext(coalesce(current_schema(), '')))"),
+                           {"key": MIGRATION_LOCK_KEY})
+
+
 def _run(url: str | URL, operation, revision: str) -> None:
     config = alembic_config(url)
     engine: Engine = make_engine(url)
     try:
-        with engine.begin() as connection:
+        with migration_connection(engine) as connection, connection.begin():
             config.attributes["connection"] = connection
             operation(config, revision)
     finally:
