@@ -11,6 +11,7 @@ import asyncio
 import hashlib
 import json
 import logging
+import os
 import threading
 import uuid
 
@@ -25,14 +26,23 @@ from app.api.middleware import (
     install_operations,
     request_id_from,
 )
-from app.api.ratelimit import KeyRing, RateLimitMiddleware, TokenBucketLimiter, route_path
+from app.api.ratelimit import (
+    STORE_RETRY_S,
+    KeyRing,
+    RateLimitMiddleware,
+    SharedWindowLimiter,
+    TokenBucketLimiter,
+    route_path,
+)
 from app.api.routes.metrics import ServiceMetrics, count_cache, observe_solve, solve_timer
 from app.core.config import Settings
 from app.core.logging import configure_logging, get_logger, mark_logged
 from app.db.engine import dispose_engines
 from app.db.migrate import upgrade_database
 from app.main import create_app
+from tests.faults import Serve, free_port, service_environment
 
+REDIS_URL = os.environ.get("UKC_TEST_REDIS_URL", "")
 SQUAT = {"ship": {"name": "BODY-MARKER-7731", "hull": {"library": "wigley"}, "speed_kn": 8.0},
          "water": {"depth_m": 10.0}}
 
@@ -245,7 +255,9 @@ def test_console_format_renders_key_value_lines(build, capsys):
 
 
 @pytest.mark.parametrize(("field", "value"), [("log_level", "verbose"), ("log_format", "xml"),
-                                              ("rate_limit_per_minute", -1)])
+                                              ("rate_limit_per_minute", -1),
+                                              ("rate_limit_storage_url", "nope://x"),
+                                              ("rate_limit_storage_url", "memcached://h:1")])
 def test_bad_operations_settings_are_refused(tmp_path, field, value):
     with pytest.raises(ValueError, match=field.upper()):
         install_operations(FastAPI(), Settings(**{field: value}))
@@ -425,6 +437,96 @@ def test_a_zero_limit_disables_rate_limiting(build):
     assert app.state.rate_limiter is None
     client = TestClient(app)
     assert {client.get("/v1/hulls").status_code for _ in range(30)} == {200}
+
+
+def test_the_storage_follows_the_queue_unless_set():
+    assert Settings().resolved_rate_limit_storage_url == "memory://"
+    assert Settings(queue_url="sqlite:///q.db").resolved_rate_limit_storage_url == "memory://"
+    assert Settings(queue_url="redis://r:6379/2").resolved_rate_limit_storage_url == \
+        "redis://r:6379/2"
+    assert Settings(queue_url="redis://r:6379/2", rate_limit_storage_url="memory://"
+                    ).resolved_rate_limit_storage_url == "memory://"
+
+
+@pytest.fixture
+def redis_prefix():
+    """A queue name of its own (hence a rate-limit key prefix nobody else uses) on the test
+    Redis; its keys are deleted afterwards."""
+    if not REDIS_URL:
+        pytest.skip("UKC_TEST_REDIS_URL not set: Redis suite skipped")
+    import redis
+
+    name = f"ukc-test-rl-{uuid.uuid4().hex[:10]}"
+    yield name
+    server = redis.Redis.from_url(REDIS_URL)
+    keys = list(server.scan_iter(match=f"ukc-ratelimit:{name}:*"))
+    if keys:
+        server.delete(*keys)
+    server.close()
+
+
+@pytest.mark.redis
+def test_two_services_sharing_one_redis_share_one_limit(build, redis_prefix):
+    """Two apps (two processes' worth: each its own limiter and connections) on one Redis
+    allow 5 requests per minute of one key in total, not 5 each."""
+    settings = {"api_keys": "shared-key:read,other-key:read", "queue_url": REDIS_URL,
+                "queue_name": redis_prefix}
+    first, second = (TestClient(build(rate_limit_per_minute=5, **settings)) for _ in range(2))
+    assert isinstance(first.app.state.rate_limiter, SharedWindowLimiter)
+    key = {"X-API-Key": "shared-key"}
+    answers = [(first if i % 2 == 0 else second).get("/v1/hulls", headers=key)
+               for i in range(10)]
+    assert [a.status_code for a in answers] == [200] * 5 + [429] * 5
+    refused = answers[-1]
+    assert 1 <= int(refused.headers["Retry-After"]) <= 60
+    assert refused.json() == {"detail": [{
+        "field": "X-API-Key", "reason": "rate limit of 5 requests per minute exceeded",
+        "type": "rate_limited"}]}
+    assert second.get("/v1/hulls", headers={"X-API-Key": "other-key"}).status_code == 200
+    assert {second.get("/healthz").status_code for _ in range(10)} == {200}  # still exempt
+    text = first.get("/metrics").text
+    assert sample(text, "ukc_rate_limited_requests_total") == 2
+    assert sample(text, "ukc_rate_limit_store_errors_total") == 0
+
+
+@pytest.mark.redis
+@pytest.mark.slow
+def test_two_ukc_serve_processes_on_one_redis_share_one_limit(redis_prefix, tmp_path):
+    """Two real ``ukc serve`` processes (free ports, no workers) on one SQLite file and one
+    Redis queue: 6 requests per minute from one address are 6 in total over both."""
+    env = service_environment(UKC_DATA_DIR=str(tmp_path), UKC_QUEUE_URL=REDIS_URL,
+                              UKC_QUEUE_NAME=redis_prefix, UKC_WORKERS="0",
+                              UKC_RATE_LIMIT_PER_MINUTE="6")
+    services = [Serve(env, tmp_path / f"serve-{i}.log") for i in range(2)]
+    try:
+        for service in services:
+            service.start()  # its readiness probe is exempt: nothing counted yet
+        answers = [services[i % 2].get("/v1/hulls") for i in range(12)]
+    finally:
+        for service in services:
+            service.stop()
+    assert [status for status, _ in answers] == [200] * 6 + [429] * 6
+    assert all(1 <= int(body["_headers"]["retry-after"]) <= 60 for _, body in answers[6:])
+
+
+def test_an_unreachable_store_fails_open_to_per_process_limits(build, capsys):
+    """Redis down: no 500 and no 503 — each process limits on its own until the store is back
+    (tried again every STORE_RETRY_S), logged once per outage and counted."""
+    app, clock = limited_app(build, 3, rate_limit_storage_url=f"redis://127.0.0.1:"
+                             f"{free_port()}/0", log_level="warning")
+    client = TestClient(app)
+    codes = [client.get("/v1/hulls").status_code for _ in range(5)]
+    assert codes == [200, 200, 200, 429, 429]
+    assert STORE_RETRY_S <= 20.0
+    clock.advance(20.0)  # the store is tried again (and fails again); one token refilled
+    assert client.get("/v1/hulls").status_code == 200
+    text = client.get("/metrics").text
+    assert sample(text, "ukc_rate_limit_store_errors_total") == 2
+    assert sample(text, "ukc_http_requests_total", method="GET", path="/v1/hulls",
+                  status="5xx") is None
+    warnings = [r for r in log_lines(capsys.readouterr().err)
+                if r.get("event", "").startswith("rate limit store unavailable")]
+    assert len(warnings) == 1 and "ConnectionError" in warnings[0]["error"]
 
 
 # --- the token bucket itself -------------------------------------------------------------------

@@ -20,7 +20,9 @@
   ``{"detail": [{"field": "", "reason": "internal error (request id ...)", "type":
   "internal"}]}``.  Only an exception raised after the response began and before it ended is
   re-raised, since a half-sent response can only be cut off;
-- ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``;
+- ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``, counting
+  in each process or in the shared store (``rate_limit_storage_url``, by default the queue's
+  Redis);
 - ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``.
 
 Call it at the end of ``create_app``, after the other ``add_middleware`` calls: middleware
@@ -44,8 +46,8 @@ from app.api.ratelimit import (
     ClientIdentity,
     KeyRing,
     RateLimitMiddleware,
-    TokenBucketLimiter,
     exempt_paths,
+    make_limiter,
     route_path,
 )
 from app.api.routes import metrics as metrics_route
@@ -258,20 +260,23 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
 
     Call once per app, after the app's other ``add_middleware`` calls (calling it again does
     nothing).  Sets ``app.state.metrics`` (``ServiceMetrics``) and ``app.state.rate_limiter``
-    (``TokenBucketLimiter``, or ``None`` when ``rate_limit_per_minute == 0``).
+    (``TokenBucketLimiter`` per process, ``SharedWindowLimiter`` on a shared store, or ``None``
+    when ``rate_limit_per_minute == 0``).
 
     Parameters
     ----------
     app
         The FastAPI application, before it has served a request.
     settings
-        Uses ``log_level``, ``log_format``, ``api_keys`` and ``rate_limit_per_minute``
-        (requests per minute per client, burst of the same size; 0 = unlimited).
+        Uses ``log_level``, ``log_format``, ``api_keys``, ``rate_limit_per_minute``
+        (requests per minute per client; 0 = unlimited), ``rate_limit_storage_url`` and
+        ``queue_name`` (the prefix of the shared store's keys).
 
     Raises
     ------
     ValueError
-        For a negative ``rate_limit_per_minute`` or an unknown log level or format.
+        For a negative ``rate_limit_per_minute``, a rate-limit storage URL that is not
+        usable, or an unknown log level or format.
     """
     if getattr(app.state, "operations_installed", False):
         return
@@ -285,9 +290,8 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
     keyring = KeyRing(settings.api_keys)
     app.include_router(metrics_route.router)
 
-    limiter = None
-    if settings.rate_limit_per_minute > 0:
-        limiter = TokenBucketLimiter(settings.rate_limit_per_minute)
+    limiter = make_limiter(settings, on_store_error=metrics.rate_limit_store_errors.inc)
+    if limiter is not None:
         app.add_middleware(RateLimitMiddleware, limiter=limiter, keyring=keyring,
                            exempt=exempt_paths(app), on_limited=metrics.rate_limited.inc)
     app.state.rate_limiter = limiter

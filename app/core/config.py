@@ -49,6 +49,12 @@ class Settings(BaseSettings):
     rate_limit_per_minute: int = Field(600, description="Requests per minute allowed to one "
                                        "API key (or one client address without keys); 0 = "
                                        "unlimited.")
+    rate_limit_storage_url: str = Field("", description="Where rate-limit counts live: "
+                                        "`redis://host:port/db` (one limit shared by every "
+                                        "process and replica: a moving 60 s window), or "
+                                        "`memory://` (a token bucket in each process). Empty: "
+                                        "the queue's Redis when `queue_url` is one, else "
+                                        "`memory://`.")
     log_format: str = Field("json", description="Log format: json (structured) or console.")
 
     @property
@@ -57,6 +63,16 @@ class Settings(BaseSettings):
         if self.database_url:
             return self.database_url
         return f"sqlite:///{(self.data_dir / 'ukc.db').resolve()}"
+
+
+    @property
+    def resolved_rate_limit_storage_url(self) -> str:
+        """``rate_limit_storage_url``, or the queue's Redis, or ``memory://`` (per process)."""
+        if self.rate_limit_storage_url:
+            return self.rate_limit_storage_url
+        if self.queue_url.startswith(("redis://", "rediss://")):
+            return self.queue_url
+        return "memory://"
 
 
 @lru_cache

@@ -15,6 +15,8 @@ Metrics (text exposition format, ``prometheus_client``):
 - ``ukc_cache_lookups_total{result}`` — result cache lookups, ``hit`` or ``miss``
   (``count_cache(hit)``, or ``request.app.state.metrics.cache(hit)``);
 - ``ukc_rate_limited_requests_total`` — requests refused with 429;
+- ``ukc_rate_limit_store_errors_total`` — requests the shared rate-limit store failed to
+  count (limited per process instead);
 - the ``process_*``, ``python_gc_*`` and ``python_info`` collectors of ``prometheus_client``.
 
 Every application has its own ``ServiceMetrics`` with its own ``CollectorRegistry``
@@ -86,6 +88,9 @@ class ServiceMetrics:
         self.rate_limited = Counter("ukc_rate_limited_requests",
                                     "Requests refused with 429 by the rate limit.",
                                     registry=self.registry)
+        self.rate_limit_store_errors = Counter(
+            "ukc_rate_limit_store_errors", "Requests the shared rate-limit store failed to "
+            "count (limited per process instead).", registry=self.registry)
         if process_collectors:
             process_collector.ProcessCollector(registry=self.registry)
             platform_collector.PlatformCollector(registry=self.registry)
