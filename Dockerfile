@@ -15,6 +15,8 @@ RUN useradd --system --uid 10001 --home /data ukc && mkdir -p /data && chown ukc
 USER ukc
 WORKDIR /data
 EXPOSE 8000
+# The API's health check; a worker container (`ukc worker`) replaces it with `ukc worker --check`
+# (see docker-compose.yml).
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
   CMD python -c "import urllib.request,sys; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4).status == 200 else 1)"
 CMD ["ukc", "serve"]

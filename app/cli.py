@@ -329,9 +329,11 @@ def serve(host: Annotated[str | None, typer.Option(help="Interface (UKC_HOST).")
     configure_logging(settings)
     supervisor = WorkerSupervisor(settings, count).start()
     try:
+        # forwarded headers are trusted by the app itself, only from UKC_FORWARDED_ALLOW_IPS
+        # (uvicorn's own default would trust them from 127.0.0.1)
         uvicorn.run(functools.partial(create_app, settings), factory=True,
                     host=host or settings.host, port=port or settings.port,
-                    log_level=settings.log_level)
+                    log_level=settings.log_level, proxy_headers=False)
     finally:
         supervisor.stop()
 
@@ -342,9 +344,16 @@ def worker(parent_pid: Annotated[int | None, typer.Option(help="Stop when this p
            worker_id: Annotated[str | None, typer.Option(help="The worker's id (set by ukc "
                                                          "serve).")] = None,
            migrate: Annotated[bool, typer.Option(help="Migrate the database first (ukc serve "
-                                                      "has done it for its children).")] = True):
+                                                      "has done it for its children).")] = True,
+           check: Annotated[bool, typer.Option("--check", help="Run no worker: exit 0 if a "
+                                               "worker on this host beat within "
+                                               "UKC_JOB_STALE_S, else 1 (a container health "
+                                               "check).")] = False):
     """Run a job worker against the configured database and queue (UKC_DATABASE_URL,
     UKC_QUEUE_URL); start as many as the machine can carry, here or on other machines."""
+    if check:
+        _check_worker()
+        return
     from app.jobs.worker import limit_blas_threads
 
     limit_blas_threads()
@@ -356,6 +365,29 @@ def worker(parent_pid: Annotated[int | None, typer.Option(help="Stop when this p
     if migrate:
         upgrade_database(settings.resolved_database_url)
     run_worker(settings, parent_pid=parent_pid, worker_id=worker_id)
+
+
+def _check_worker() -> None:
+    """``ukc worker --check``: one line on stdout and exit 0 when a worker of this host is
+    live; one line on stderr and exit 1 when none is, or the database cannot be read."""
+    import socket
+
+    from sqlalchemy.exc import SQLAlchemyError
+
+    from app.core.config import get_settings
+    from app.jobs.worker import live_workers_here
+
+    settings = get_settings()
+    try:
+        live = live_workers_here(settings)
+    except SQLAlchemyError as exc:
+        typer.echo(f"error: database: {str(exc).splitlines()[0]}", err=True)
+        raise typer.Exit(1) from None
+    if live == 0:
+        typer.echo(f"error: no worker on {socket.gethostname()} beat within "
+                   f"{settings.job_stale_s:g} s", err=True)
+        raise typer.Exit(1)
+    typer.echo(f"{live} live worker(s) on {socket.gethostname()}")
 
 
 db_cli = typer.Typer(no_args_is_help=True,

@@ -23,7 +23,12 @@
 - ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``, counting
   in each process or in the shared store (``rate_limit_storage_url``, by default the queue's
   Redis);
-- ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``.
+- ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``;
+- when ``forwarded_allow_ips`` names trusted reverse proxies, uvicorn's
+  ``ProxyHeadersMiddleware`` (outermost): a request from one of them gets the client address of
+  its ``X-Forwarded-For`` and the scheme of its ``X-Forwarded-Proto``; from any other peer (and
+  always when the setting is empty, the default) those headers are ignored, so a client cannot
+  choose its rate-limit bucket by sending them.
 
 Call it at the end of ``create_app``, after the other ``add_middleware`` calls: middleware
 added last runs first, so the 413s of the body-size guard get request IDs, log lines and
@@ -39,6 +44,7 @@ import uuid
 
 import structlog
 from fastapi import FastAPI
+from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
 from app.api.errors import outage_of
 from app.api.ratelimit import (
@@ -268,7 +274,8 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
     app
         The FastAPI application, before it has served a request.
     settings
-        Uses ``log_level``, ``log_format``, ``api_keys``, ``rate_limit_per_minute``
+        Uses ``log_level``, ``log_format``, ``api_keys``, ``forwarded_allow_ips``,
+        ``rate_limit_per_minute``
         (requests per minute per client; 0 = unlimited), ``rate_limit_storage_url`` and
         ``queue_name`` (the prefix of the shared store's keys).
 
@@ -297,4 +304,7 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
     app.state.rate_limiter = limiter
     app.add_middleware(RequestContextMiddleware, metrics=metrics, keyring=keyring,
                        templates=RouteTemplates(app))
+    if settings.forwarded_allow_ips.strip():
+        app.add_middleware(ProxyHeadersMiddleware,
+                           trusted_hosts=settings.forwarded_allow_ips.strip())
     app.state.operations_installed = True

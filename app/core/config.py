@@ -55,6 +55,11 @@ class Settings(BaseSettings):
                                         "`memory://` (a token bucket in each process). Empty: "
                                         "the queue's Redis when `queue_url` is one, else "
                                         "`memory://`.")
+    forwarded_allow_ips: str = Field("", description="Comma-separated addresses or networks "
+                                     "(CIDR) of the reverse proxies whose `X-Forwarded-For` "
+                                     "and `X-Forwarded-Proto` are trusted: the client address "
+                                     "(rate limits) is then the forwarded one; `*` trusts "
+                                     "every peer. Empty: forwarded headers are ignored.")
     log_format: str = Field("json", description="Log format: json (structured) or console.")
 
     @property

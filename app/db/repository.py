@@ -343,11 +343,13 @@ def remove_worker(session: Session, worker_id: str) -> None:
     session.execute(delete(Worker).where(Worker.id == worker_id))
 
 
-def count_live_workers(session: Session, seen_since: datetime) -> int:
-    """How many workers beat at or after ``seen_since``."""
+def count_live_workers(session: Session, seen_since: datetime, host: str | None = None) -> int:
+    """How many workers (on ``host`` only, if given) beat at or after ``seen_since``."""
     since = require_aware(seen_since, "seen_since")
-    return int(session.scalar(select(func.count()).select_from(Worker)
-                              .where(Worker.last_seen_at >= since)) or 0)
+    query = select(func.count()).select_from(Worker).where(Worker.last_seen_at >= since)
+    if host is not None:
+        query = query.where(Worker.host == host[:NAME_LENGTH])
+    return int(session.scalar(query) or 0)
 
 
 def prune_workers(session: Session, seen_before: datetime) -> int:

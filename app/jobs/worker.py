@@ -133,6 +133,22 @@ def prune_dead_workers(engine, settings) -> int:
             seconds=WORKER_ROW_KEPT_STALE_ROUNDS * settings.job_stale_s))
 
 
+def live_workers_here(settings) -> int:
+    """How many workers on this host (``socket.gethostname()``: in a container, the container)
+    beat within ``settings.job_stale_s`` — the worker container's health check
+    (``ukc worker --check``)."""
+    from datetime import timedelta
+
+    from app.db import repository
+    from app.db.engine import get_engine, session_scope
+    from app.models import utc_now
+
+    with session_scope(get_engine(settings)) as session:
+        return repository.count_live_workers(
+            session, utc_now() - timedelta(seconds=settings.job_stale_s),
+            host=socket.gethostname())
+
+
 WORKER_ROW_KEPT_STALE_ROUNDS = 10
 """The row of a worker silent for this many ``UKC_JOB_STALE_S`` is deleted (it died unseen)."""
 
