@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from app.schemas.panel_run import PanelWavesRequest
+from app.schemas.panel_run import PanelRunOut, PanelWavesRequest
 from app.services.panel_waves import (
     check_speed,
     check_wave_run,
@@ -45,6 +45,8 @@ def test_wave_run_end_to_end(keyed_client):
     result = body["result"]
     assert "netcdf_base64" not in result
     assert result["dataset_ref"] == f"/v1/panel-runs/{job['id']}/dataset.nc"
+    assert result["pattern_s"] >= 0.0
+    PanelRunOut.model_validate(body)  # every field documented (the models forbid extras)
     summary = result["summary"]
     assert summary["headings_deg"] == [180.0, 135.0]
     # deep water is solved as a depth D with tanh(k_min D) >= tanh 4 (solver.panel.problems)

@@ -10,6 +10,11 @@ middleware answers it): ``{"detail": [{"field": "", "reason": "the database is u
 ``OperationalError``/``InterfaceError``, a connection invalidated, the pool exhausted; on
 SQLite only the outage messages: locked, full, read-only, I/O error, cannot open), the job
 queue unreachable (Redis ``ConnectionError``/``TimeoutError``), or the disk full (``ENOSPC``).
+
+A body that cannot be read at all is a 422 on ``body`` saying why (``unreadable_body``): not
+UTF-8, not JSON, or nested too deeply to be read.  A 405 lists in ``Allow`` every method the
+path has (``RouteTemplates.allowed_methods``, kept in ``app.state.route_templates`` by
+``install_operations``), not only those of the first route matching it.
 """
 
 from __future__ import annotations
@@ -149,6 +154,21 @@ def solver_details(exc: SolverError) -> list[dict]:
     return [{"field": exc.field, "reason": exc.reason, "type": kind, "loc": [*where, *parts]}]
 
 
+def unreadable_body(cause: BaseException | None) -> dict:
+    """The 422 detail of a request body FastAPI could not parse (its 400), from the exception
+    that stopped it: nesting too deep (``RecursionError``), bytes that are not UTF-8, or JSON
+    that is not well formed."""
+    if isinstance(cause, RecursionError):
+        return {"field": "body", "reason": "the request body is nested too deeply to be read "
+                "(no request needs more than a few levels of JSON nesting)",
+                "type": "json_too_deep", "loc": ["body"]}
+    if isinstance(cause, UnicodeError):
+        return {"field": "body", "reason": "the request body is not valid UTF-8",
+                "type": "json_invalid", "loc": ["body"]}
+    return {"field": "body", "reason": "the request body is not valid JSON",
+            "type": "json_invalid", "loc": ["body"]}
+
+
 def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError):
@@ -157,14 +177,19 @@ def install_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException):
         if exc.status_code == 400:  # a body that cannot be parsed at all: bad input too
-            return JSONResponse(status_code=422, content={"detail": [{
-                "field": "body", "reason": "the request body is not valid UTF-8 JSON",
-                "type": "json_invalid", "loc": ["body"]}]})
+            return JSONResponse(status_code=422,
+                                content={"detail": [unreadable_body(exc.__cause__)]})
         detail = exc.detail
         if not isinstance(detail, list):
             detail = [{"field": "", "reason": str(detail), "type": "http_error"}]
+        headers = getattr(exc, "headers", None)
+        templates = getattr(request.app.state, "route_templates", None)
+        if exc.status_code == 405 and templates is not None:
+            methods = templates.allowed_methods(request.scope)
+            if methods:
+                headers = {**(headers or {}), "Allow": ", ".join(methods)}
         return JSONResponse(status_code=exc.status_code, content={"detail": detail},
-                            headers=getattr(exc, "headers", None))
+                            headers=headers)
 
     @app.exception_handler(SolverError)
     async def _solver(request: Request, exc: SolverError):

@@ -139,6 +139,14 @@ class RouteTemplates:
                 fallback = fallback or template
         return fallback
 
+    def allowed_methods(self, scope) -> list[str]:
+        """Every method a route of the path of ``scope`` accepts, sorted (a 405's ``Allow``)."""
+        if self._table is None:
+            self._table = self._build()
+        path = route_path(scope)
+        return sorted({m for regex, methods, _ in self._table if methods and regex.match(path)
+                       for m in methods})
+
 
 def internal_error_body(request_id: str) -> bytes:
     """The body of a 500: ``{"detail": [{"field": "", "reason": "internal error (request id
@@ -302,8 +310,9 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
         app.add_middleware(RateLimitMiddleware, limiter=limiter, keyring=keyring,
                            exempt=exempt_paths(app), on_limited=metrics.rate_limited.inc)
     app.state.rate_limiter = limiter
+    app.state.route_templates = RouteTemplates(app)  # also the 405 handler's Allow
     app.add_middleware(RequestContextMiddleware, metrics=metrics, keyring=keyring,
-                       templates=RouteTemplates(app))
+                       templates=app.state.route_templates)
     if settings.forwarded_allow_ips.strip():
         app.add_middleware(ProxyHeadersMiddleware,
                            trusted_hosts=settings.forwarded_allow_ips.strip())

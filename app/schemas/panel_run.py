@@ -292,6 +292,8 @@ class PanelWavesResultOut(ResponseModel):
     method: str
     warnings: list[str]
     solve_s: float
+    pattern_s: float | None = Field(None, ge=0.0, description="Time spent on the wave "
+                                    "pattern after the solve, s.")
     dataset_ref: str = Field(description="The labelled dataset as netCDF (GET).")
 
 

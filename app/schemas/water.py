@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import Discriminator, Field, Tag
 
 from app.schemas.base import RequestModel
 from app.schemas.units import Density, Depth, Width
@@ -25,8 +25,18 @@ class DredgedChannelSpec(RequestModel):
     outer_depth_m: Depth = Field(description="Depth of the water beside the trench, m.")
 
 
-ChannelSpec = Annotated[OpenChannel | CanalChannel | DredgedChannelSpec,
-                        Field(discriminator="kind")]
+def channel_kind(value: Any) -> Any:
+    """The ``kind`` of a channel (a JSON object or a model); a channel giving none is open, as
+    the schema says (``kind`` of ``OpenChannel`` has a default)."""
+    if isinstance(value, dict):
+        return value.get("kind", "open")
+    return getattr(value, "kind", None)
+
+
+ChannelSpec = Annotated[Annotated[OpenChannel, Tag("open")]
+                        | Annotated[CanalChannel, Tag("canal")]
+                        | Annotated[DredgedChannelSpec, Tag("dredged")],
+                        Discriminator(channel_kind)]
 
 
 class WaterSpec(RequestModel):

@@ -76,6 +76,15 @@ stern-down (deg, positive bow-down), the minimum keel clearance (m), where (`bow
 when (s), and the verdict against `required_ukc_m`; warnings joined with `"; "`. The CSV of a
 batch that is not done is answered 409."""
 
+CASE_SCHEMA = {
+    "anyOf": [{"$ref": "#/components/schemas/EncounterRequest"}, {}],
+    "description": "An EncounterRequest. Each case is validated on its own: one that is not "
+                   "a valid EncounterRequest does not refuse the batch, it is listed in "
+                   "`invalid_rows` (and in the result) and the others are solved.",
+}
+"""One case of a JSON batch: documented as an ``EncounterRequest``, accepted as any JSON value
+(an invalid case is reported, not refused), so the schema says what the service does."""
+
 REQUEST_BODY = {
     "required": True,
     "content": {
@@ -86,13 +95,13 @@ REQUEST_BODY = {
                     {"type": "object", "additionalProperties": False, "required": ["cases"],
                      "properties": {
                          "cases": {"type": "array", "minItems": 1, "maxItems": MAX_CASES,
-                                   "items": {"$ref": "#/components/schemas/EncounterRequest"}},
+                                   "items": CASE_SCHEMA},
                          "required_ukc_m": {"anyOf": [{"type": "number", "minimum": 0,
                                                        "maximum": 100}, {"type": "null"}],
                                             "description": "Default required keel "
                                             "clearance, m."}}},
                     {"type": "array", "minItems": 1, "maxItems": MAX_CASES,
-                     "items": {"$ref": "#/components/schemas/EncounterRequest"}},
+                     "items": CASE_SCHEMA},
                 ],
             },
             "example": {"cases": [ENCOUNTER_EXAMPLE, {**ENCOUNTER_EXAMPLE,
