@@ -1,34 +1,70 @@
-"""Schemathesis over the OpenAPI schema: no 5xx, every response matches its own schema
-(status code, content type and body as documented).
+"""Schemathesis over the OpenAPI schema with all its checks: no 5xx, every response as
+documented (status code, content type, headers, body), ``Allow`` of a 405 listing exactly the
+path's methods, schema-violating requests refused, schema-valid requests accepted, and the
+other stateless checks of schemathesis (authentication, missing headers, unsupported methods).
 
-Bounded: a dozen examples per operation, no shrinking, derandomised for reproducibility.
-The application runs on a migrated SQLite database in a temporary directory.
+Schema-valid requests may still be physically impossible or inconsistent across fields (a
+trench's outer depth deeper than the trench, a wave run giving both frequencies and
+wavelengths, a panel case's extra wavelength making 61): no JSON schema can express those, and
+the service refuses them with a 422 whose every detail is of a validator's type
+(``SEMANTIC_TYPES``).  Positive data acceptance therefore lets those 422s through and fails on
+every other refusal of a schema-valid request (a missing field, a range, a type, an unknown
+field: the schema and the validation disagree).
+
+Bounded: five examples per operation, no shrinking, derandomised for reproducibility; still
+minutes (336 s with ``-n 2 --dist load`` on a loaded 2-core machine, the slowest operations
+45-90 s each, being real solves), hence ``slow``.  The application runs on a migrated SQLite
+database in a temporary directory.
 """
 
 import tempfile
 from pathlib import Path
 
+import pytest
 import schemathesis
 from hypothesis import HealthCheck, Phase, settings
-from schemathesis.checks import not_a_server_error
-from schemathesis.specs.openapi.checks import (
-    content_type_conformance,
-    response_schema_conformance,
-    status_code_conformance,
-)
+from schemathesis.specs.openapi.checks import positive_data_acceptance
 
 from tests.conftest import make_client
 
 _DIRECTORY = Path(tempfile.mkdtemp(prefix="ukc-fuzz-"))
 APP = make_client(f"sqlite:///{_DIRECTORY / 'fuzz.db'}", _DIRECTORY).app
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
+UNBOUNDED = "^/v1/(ukc-checks|transits)$"
+"""POSTs that still compute inside the request without a time budget (issue 16 item 6): a
+schema-valid safe-speed search with a passing ship runs an encounter per step, minutes on a
+loaded machine.  Left out of the all-checks run until the API bounds its compute; their GETs
+stay in."""
+
+pytestmark = pytest.mark.slow
+
+SEMANTIC_TYPES = frozenset({"invalid_input", "physically_impossible", "not_finite",
+                            "value_error"})
+"""422 detail types of refusals the JSON schema cannot express: the solver's and the services'
+input checks (``solver.errors``) and pydantic model validators across fields."""
 
 
-@schema.parametrize()
-@settings(max_examples=12, deadline=None, derandomize=True,
+def refused_for_physics(response) -> bool:
+    """A 422 whose every detail is a semantic refusal (``SEMANTIC_TYPES``)."""
+    if response.status_code != 422:
+        return False
+    try:
+        details = response.json()["detail"]
+    except (ValueError, KeyError, TypeError):
+        return False
+    return bool(details) and all(d.get("type") in SEMANTIC_TYPES for d in details)
+
+
+def schema_valid_requests_are_accepted(ctx, response, case):
+    """Schemathesis' positive data acceptance, except for physically impossible requests."""
+    if refused_for_physics(response):
+        return None
+    return positive_data_acceptance(ctx, response, case)
+
+
+@schema.exclude(method="POST", path_regex=UNBOUNDED).parametrize()
+@settings(max_examples=5, deadline=None, derandomize=True,
           phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
-def test_api_never_errors_and_keeps_its_schema(case):
-    # Only these checks: schema-valid requests may still be physically impossible (422), which
-    # no JSON schema can express, so "positive data acceptance" does not apply.
-    case.call_and_validate(checks=[not_a_server_error, response_schema_conformance,
-                                   status_code_conformance, content_type_conformance])
+def test_api_keeps_its_contract_under_every_check(case):
+    case.call_and_validate(excluded_checks=[positive_data_acceptance],
+                           additional_checks=[schema_valid_requests_are_accepted])
