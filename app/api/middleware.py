@@ -20,8 +20,15 @@
   ``{"detail": [{"field": "", "reason": "internal error (request id ...)", "type":
   "internal"}]}``.  Only an exception raised after the response began and before it ended is
   re-raised, since a half-sent response can only be cut off;
-- ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``;
-- ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``.
+- ``RateLimitMiddleware`` (``app.api.ratelimit``) when ``rate_limit_per_minute > 0``, counting
+  in each process or in the shared store (``rate_limit_storage_url``, by default the queue's
+  Redis);
+- ``GET /metrics`` (``app.api.routes.metrics``), open like ``/healthz``;
+- when ``forwarded_allow_ips`` names trusted reverse proxies, uvicorn's
+  ``ProxyHeadersMiddleware`` (outermost): a request from one of them gets the client address of
+  its ``X-Forwarded-For`` and the scheme of its ``X-Forwarded-Proto``; from any other peer (and
+  always when the setting is empty, the default) those headers are ignored, so a client cannot
+  choose its rate-limit bucket by sending them.
 
 Call it at the end of ``create_app``, after the other ``add_middleware`` calls: middleware
 added last runs first, so the 413s of the body-size guard get request IDs, log lines and
@@ -37,6 +44,7 @@ import uuid
 
 import structlog
 from fastapi import FastAPI
+from uvicorn.middleware.proxy_headers import ProxyHeadersMiddleware
 
 from app.api.errors import outage_of
 from app.api.ratelimit import (
@@ -44,8 +52,8 @@ from app.api.ratelimit import (
     ClientIdentity,
     KeyRing,
     RateLimitMiddleware,
-    TokenBucketLimiter,
     exempt_paths,
+    make_limiter,
     route_path,
 )
 from app.api.routes import metrics as metrics_route
@@ -130,6 +138,14 @@ class RouteTemplates:
                     return template
                 fallback = fallback or template
         return fallback
+
+    def allowed_methods(self, scope) -> list[str]:
+        """Every method a route of the path of ``scope`` accepts, sorted (a 405's ``Allow``)."""
+        if self._table is None:
+            self._table = self._build()
+        path = route_path(scope)
+        return sorted({m for regex, methods, _ in self._table if methods and regex.match(path)
+                       for m in methods})
 
 
 def internal_error_body(request_id: str) -> bytes:
@@ -258,20 +274,24 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
 
     Call once per app, after the app's other ``add_middleware`` calls (calling it again does
     nothing).  Sets ``app.state.metrics`` (``ServiceMetrics``) and ``app.state.rate_limiter``
-    (``TokenBucketLimiter``, or ``None`` when ``rate_limit_per_minute == 0``).
+    (``TokenBucketLimiter`` per process, ``SharedWindowLimiter`` on a shared store, or ``None``
+    when ``rate_limit_per_minute == 0``).
 
     Parameters
     ----------
     app
         The FastAPI application, before it has served a request.
     settings
-        Uses ``log_level``, ``log_format``, ``api_keys`` and ``rate_limit_per_minute``
-        (requests per minute per client, burst of the same size; 0 = unlimited).
+        Uses ``log_level``, ``log_format``, ``api_keys``, ``forwarded_allow_ips``,
+        ``rate_limit_per_minute``
+        (requests per minute per client; 0 = unlimited), ``rate_limit_storage_url`` and
+        ``queue_name`` (the prefix of the shared store's keys).
 
     Raises
     ------
     ValueError
-        For a negative ``rate_limit_per_minute`` or an unknown log level or format.
+        For a negative ``rate_limit_per_minute``, a rate-limit storage URL that is not
+        usable, or an unknown log level or format.
     """
     if getattr(app.state, "operations_installed", False):
         return
@@ -285,12 +305,15 @@ def install_operations(app: FastAPI, settings: Settings) -> None:
     keyring = KeyRing(settings.api_keys)
     app.include_router(metrics_route.router)
 
-    limiter = None
-    if settings.rate_limit_per_minute > 0:
-        limiter = TokenBucketLimiter(settings.rate_limit_per_minute)
+    limiter = make_limiter(settings, on_store_error=metrics.rate_limit_store_errors.inc)
+    if limiter is not None:
         app.add_middleware(RateLimitMiddleware, limiter=limiter, keyring=keyring,
                            exempt=exempt_paths(app), on_limited=metrics.rate_limited.inc)
     app.state.rate_limiter = limiter
+    app.state.route_templates = RouteTemplates(app)  # also the 405 handler's Allow
     app.add_middleware(RequestContextMiddleware, metrics=metrics, keyring=keyring,
-                       templates=RouteTemplates(app))
+                       templates=app.state.route_templates)
+    if settings.forwarded_allow_ips.strip():
+        app.add_middleware(ProxyHeadersMiddleware,
+                           trusted_hosts=settings.forwarded_allow_ips.strip())
     app.state.operations_installed = True
