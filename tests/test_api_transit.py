@@ -116,3 +116,25 @@ def test_a_ship_too_deep_for_the_bar_gets_a_window_of_no_go_not_a_refusal(client
     assert answer.json()["verdict"] == "no_go" and window["open"] == []
     assert "latest_departure" not in window
     assert all(d["margin_m"] < 0.0 for d in window["departures"])
+
+
+def test_a_transit_whose_solver_term_turns_nan_is_a_clean_422_and_not_stored(client,
+                                                                             monkeypatch):
+    """As for the check: a non-finite term anywhere along the route is refused by name."""
+    import math
+
+    from solver.ukc import check as solver_check
+
+    squat = solver_check.squat_term
+
+    def broken(*args, **kwargs):
+        values, *rest = squat(*args, **kwargs)
+        return (values * math.nan, *rest)
+
+    monkeypatch.setattr(solver_check, "squat_term", broken)
+    refused = client.post("/v1/transits", json=departure_body("2026-12-26T03:00:00Z"))
+    assert refused.status_code == 422, refused.text
+    detail = refused.json()["detail"][0]
+    assert detail["type"] == "not_finite" and detail["field"].startswith("result.")
+    assert "null" not in refused.text and "NaN" not in refused.text
+    assert client.get("/v1/transits").json()["total"] == 0

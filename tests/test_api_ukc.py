@@ -156,3 +156,26 @@ def test_the_policy_presets_are_listed_and_usable(client):
                                                                  "max_draft": False}})
         assert answer.status_code == 201, answer.text
         assert answer.json()["policy"] == preset["policy"]
+
+
+def test_a_check_whose_solver_term_turns_nan_is_a_clean_422_and_not_stored(client,
+                                                                           monkeypatch):
+    """A term that is not a number (the theory broken inside the declared ranges) is refused
+    by name -- never a NaN or a null in the body -- and nothing is stored."""
+    import math
+
+    from solver.ukc import check as solver_check
+
+    squat = solver_check.squat_term
+
+    def broken(*args, **kwargs):
+        values, *rest = squat(*args, **kwargs)
+        return (values * math.nan, *rest)
+
+    monkeypatch.setattr(solver_check, "squat_term", broken)
+    refused = client.post("/v1/ukc-checks", json=BODY)
+    assert refused.status_code == 422, refused.text
+    detail = refused.json()["detail"][0]
+    assert detail["type"] == "not_finite" and detail["field"].startswith("result.")
+    assert "nan" in detail["reason"] and "null" not in refused.text and "NaN" not in refused.text
+    assert client.get("/v1/ukc-checks").json()["total"] == 0

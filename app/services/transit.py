@@ -13,6 +13,7 @@ import numpy as np
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
 from app.services.canonical import canonical_hull, rounded
+from app.services.finite import ensure_finite
 from app.services.squat import build_channel
 from app.services.ukc import build_case, list_results, sea_state, stored_result, through_cache
 from solver.constants import knots_to_m_s, m_s_to_knots
@@ -114,7 +115,15 @@ def _departure_out(answer, transit: Transit) -> dict:
 
 
 def compute_transit(request: TransitRequest) -> dict:
-    """The answer to a resolved ``POST /v1/transits`` (without ``id``/``cached``)."""
+    """The answer to a resolved ``POST /v1/transits`` (without ``id``/``cached``).
+
+    Raises
+    ------
+    SolverError
+        Input the transit refuses (field path relative to the request body);
+        ``NotFiniteError`` for an answer holding a NaN or an infinity (checked before it is
+        returned or stored, :func:`app.services.finite.ensure_finite`).
+    """
     start = time.perf_counter()
     transit = build_transit(request)
     built = time.perf_counter()
@@ -148,7 +157,7 @@ def compute_transit(request: TransitRequest) -> dict:
         departure=_departure_out(answer, transit), window=window_out, warnings=list(warnings),
         timings={"build_ms": round((built - start) * 1e3, 3),
                  "solve_ms": round((time.perf_counter() - built) * 1e3, 3)})
-    return result.model_dump(mode="json", exclude_none=True)
+    return ensure_finite(result).model_dump(mode="json", exclude_none=True)
 
 
 def canonical_transit(request: TransitRequest) -> dict:

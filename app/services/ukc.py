@@ -9,6 +9,7 @@ from app.db import repository
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
 from app.schemas.water import WaterSpec
 from app.services.canonical import canonical_hull, request_hash, rounded
+from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
 from app.services.ships import NotFound, resolve_stored_ships
 from app.services.squat import build_water
@@ -141,7 +142,9 @@ def compute_check(request: UkcCheckRequest) -> dict:
     Raises
     ------
     SolverError
-        Input the check refuses (field path relative to the request body).
+        Input the check refuses (field path relative to the request body);
+        ``NotFiniteError`` for an answer holding a NaN or an infinity (checked before it is
+        returned or stored, :func:`app.services.finite.ensure_finite`).
     """
     start = time.perf_counter()
     case, defaults = build_case(request)
@@ -188,7 +191,7 @@ def compute_check(request: UkcCheckRequest) -> dict:
         max_speed_kn=answer_speed, max_draft_m=answer_draft, speed_table=table,
         defaults_used=[*defaults, *result.defaults_used], warnings=list(result.warnings),
         timings={k: round(v, 3) for k, v in timings.items()})
-    return answer.model_dump(exclude_none=True)
+    return ensure_finite(answer.model_dump(exclude_none=True))
 
 
 def canonical_check(request: UkcCheckRequest) -> dict:
