@@ -463,10 +463,10 @@ def _batch_local(data: bytes, is_json: bool, required_ukc_m: float | None,
     return result, batch_results_csv(result)
 
 
-def _batch_http(url: str, data: bytes | None = None, headers: dict | None = None,
+def _service_http(url: str, data: bytes | None = None, headers: dict | None = None,
                 as_text: bool = False):
     """GET (or POST ``data``) ``url``: the JSON answer (or the text); HTTP refusals of the
-    batch exit 2 with the service's field and reason, an unreachable service exits 1."""
+    request exit 2 with the service's field and reason, an unreachable service exits 1."""
     import time
     import urllib.error
     import urllib.request
@@ -500,11 +500,10 @@ def _batch_http(url: str, data: bytes | None = None, headers: dict | None = None
     raise typer.Exit(1)
 
 
-def _batch_remote(base_url: str, data: bytes, is_json: bool, required_ukc_m: float | None,
-                  timeout_s: float, progress) -> tuple[dict, str]:
+def _service_base(base_url: str) -> tuple[str, dict]:
+    """The service's base URL (``--url``) and the headers of every request to it (the API key
+    from ``UKC_API_KEY``)."""
     import os
-    import time
-    import urllib.parse
 
     base = base_url.rstrip("/")
     if not base.startswith(("http://", "https://")):
@@ -512,28 +511,45 @@ def _batch_remote(base_url: str, data: bytes, is_json: bool, required_ukc_m: flo
     headers = {"Accept": "application/json"}
     if os.environ.get("UKC_API_KEY"):
         headers["X-API-Key"] = os.environ["UKC_API_KEY"]
-    query = "" if required_ukc_m is None else "?" + urllib.parse.urlencode(
-        {"required_ukc_m": repr(required_ukc_m)})
-    submitted = _batch_http(f"{base}/v1/batches{query}", data, {
-        **headers, "Content-Type": "application/json" if is_json else "text/csv"})
-    where = f"{base}/v1/batches/{submitted['id']}"
+    return base, headers
+
+
+def _follow_job(where: str, headers: dict, timeout_s: float, progress, what: str) -> dict:
+    """Poll the job at ``where`` until it is final; its state once ``done`` (a job that failed
+    or was cancelled, or one still going after ``timeout_s``, exits 1)."""
+    import time
+
     deadline, interval = time.monotonic() + timeout_s, 0.2
     while True:
-        state = _batch_http(where, headers=headers)
+        state = _service_http(where, headers=headers)
         progress(float(state.get("progress") or 0.0), state.get("message"))
         if state["status"] in BATCH_FINAL_STATUSES:
             break
         if time.monotonic() > deadline:
-            typer.echo(f"error: batch {submitted['id']} not finished after {timeout_s:g} s "
+            typer.echo(f"error: {what} {state['id']} not finished after {timeout_s:g} s "
                        f"(it goes on: {where})", err=True)
             raise typer.Exit(1)
         time.sleep(interval)
         interval = min(interval * 1.5, 2.0)
     if state["status"] != "done":
-        typer.echo(f"error: batch {submitted['id']} {state['status']}"
+        typer.echo(f"error: {what} {state['id']} {state['status']}"
                    + (f": {state['error']}" if state.get("error") else ""), err=True)
         raise typer.Exit(1)
-    text = _batch_http(f"{where}?format=csv", headers={**headers, "Accept": "text/csv"},
+    return state
+
+
+def _batch_remote(base_url: str, data: bytes, is_json: bool, required_ukc_m: float | None,
+                  timeout_s: float, progress) -> tuple[dict, str]:
+    import urllib.parse
+
+    base, headers = _service_base(base_url)
+    query = "" if required_ukc_m is None else "?" + urllib.parse.urlencode(
+        {"required_ukc_m": repr(required_ukc_m)})
+    submitted = _service_http(f"{base}/v1/batches{query}", data, {
+        **headers, "Content-Type": "application/json" if is_json else "text/csv"})
+    where = f"{base}/v1/batches/{submitted['id']}"
+    state = _follow_job(where, headers, timeout_s, progress, "batch")
+    text = _service_http(f"{where}?format=csv", headers={**headers, "Accept": "text/csv"},
                        as_text=True)
     return state["result"], text
 
@@ -818,6 +834,19 @@ def check(
         raise typer.Exit(EXIT_NO_GO)
 
 
+def _transit_remote(base_url: str, body: dict, timeout_s: float) -> dict:
+    """``POST /v1/transits`` on a service: the answer, at once or once its job is done."""
+    base, headers = _service_base(base_url)
+    answer = _service_http(f"{base}/v1/transits", json.dumps(body).encode("utf-8"),
+                           {**headers, "Content-Type": "application/json"})
+    if "verdict" not in answer:  # 202: queued as a job
+        with _batch_progress(sys.stderr.isatty()) as progress:
+            _follow_job(f"{base}/v1/jobs/{answer['id']}", headers, timeout_s, progress,
+                        "transit job")
+        answer = _service_http(f"{base}/v1/transits/{answer['id']}", headers=headers)
+    return answer
+
+
 @cli.command(help=(
     "A transit over the tide: the UKC at every route point for one departure, or the tidal "
     "window (which departures pass, the latest safe departure).  REQUEST is the body of POST "
@@ -829,13 +858,25 @@ def transit(
     plot: Annotated[Path | None, typer.Option(help="Draw the UKC along the route and the "
                                               "window (.png or .svg).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
+    url: Annotated[str | None, typer.Option(help="Run on the service at this URL (API key "
+                                            "from UKC_API_KEY; a large transit runs there as "
+                                            "a job, followed to its end); default: here, "
+                                            "without a server.")] = None,
+    timeout_s: Annotated[float, typer.Option(help="With --url: stop waiting for a transit "
+                                             "job after this long, s.")] = 3600.0,
 ):
-    from app.schemas.transit import TransitRequest
-    from app.services.transit import compute_transit, transit_csv
+    from app.services.transit import transit_csv
 
     if plot is not None and plot.suffix.lower() not in (".png", ".svg"):
         fail(f"--plot: {plot} must end in .png or .svg")
-    answer = run_validated(TransitRequest, read_json_body(request), compute_transit)
+    body = read_json_body(request)
+    if url is None:
+        from app.schemas.transit import TransitRequest
+        from app.services.transit import compute_transit
+
+        answer = run_validated(TransitRequest, body, compute_transit)
+    else:
+        answer = _transit_remote(url, body, timeout_s)
     if csv_path is not None:
         csv_path.write_text(transit_csv(answer))
     if plot is not None:

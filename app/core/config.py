@@ -40,6 +40,10 @@ class Settings(BaseSettings):
                                    "messages than there are queued jobs (the queue lost them), "
                                    "s.")
     job_max_attempts: int = Field(3, description="Attempts a job gets before it fails.")
+    transit_inline_max_work: float = Field(500.0, description="Largest estimated work of a "
+                                           "transit answered inline by `POST /v1/transits`, in "
+                                           "calm point checks (about 2 ms each); a larger one "
+                                           "runs as a job (202).")
     workers: int = Field(1, description="Worker processes `ukc serve` starts beside the API.")
     ready_min_workers: int | None = Field(None, description="Live workers (beaten within "
                                           "`job_stale_s`) `/readyz` requires; empty: 1 under "

@@ -30,7 +30,14 @@ from app.models import (
     UkcCheck,
     Worker,
 )
-from app.models.base import KIND_LENGTH, NAME_LENGTH, new_id, require_aware, utc_now
+from app.models.base import (
+    ID_LENGTH,
+    KIND_LENGTH,
+    NAME_LENGTH,
+    new_id,
+    require_aware,
+    utc_now,
+)
 
 API_KEY_TOKEN_BYTES = 32
 API_KEY_MARKER = "ukc_"
@@ -187,10 +194,11 @@ def find_ukc_check(session: Session, request_hash: str) -> UkcCheck | None:
 
 def store_ukc_check(session: Session, request_hash: str, kind: str, request: dict[str, Any],
                     result: dict[str, Any], verdict: str, ship_name: str | None,
-                    api_key_id: str | None = None,
-                    job_id: str | None = None) -> tuple[UkcCheck, bool]:
+                    api_key_id: str | None = None, job_id: str | None = None,
+                    id: str | None = None) -> tuple[UkcCheck, bool]:
     """Store a computed check or transit unless one with the same ``request_hash`` exists
-    (race-safe as :func:`store_encounter`); ``(row, created)``."""
+    (race-safe as :func:`store_encounter`); ``(row, created)``.  ``id`` (default: a new one)
+    lets a transit computed by a job keep its job's id."""
     if not isinstance(request_hash, str) or len(request_hash) != REQUEST_HASH_LENGTH:
         raise ValueError("request_hash must be the 64-character hex SHA-256 of the request")
     row = UkcCheck(request_hash=request_hash, kind=_check_text("kind", kind, KIND_LENGTH),
@@ -198,6 +206,8 @@ def store_ukc_check(session: Session, request_hash: str, kind: str, request: dic
                    verdict=_check_text("verdict", verdict, KIND_LENGTH),
                    ship_name=_check_optional_text("ship_name", ship_name, NAME_LENGTH),
                    api_key_id=api_key_id, job_id=job_id)
+    if id is not None:
+        row.id = _check_text("id", id, ID_LENGTH)
     return _insert_once(session, row, lambda: find_ukc_check(session, request_hash))
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 TASKS: dict[str, Callable[[JobContext], dict]] = {}
-TASK_MODULES = ("app.jobs.batch_tasks", "app.jobs.panel_tasks")
+TASK_MODULES = ("app.jobs.batch_tasks", "app.jobs.panel_tasks", "app.jobs.transit_tasks")
 """Modules whose import registers further tasks (``load_tasks`` imports them)."""
 
 

@@ -10,12 +10,24 @@ from datetime import UTC, datetime
 
 import numpy as np
 
+from app.db import repository
+from app.db.engine import session_scope
+from app.jobs.service import job_out, submit_job
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
 from app.services.canonical import canonical_hull, rounded
 from app.services.finite import ensure_finite
+from app.services.ships import NotFound
 from app.services.squat import build_channel
-from app.services.ukc import build_case, list_results, sea_state, stored_result, through_cache
+from app.services.ukc import (
+    build_case,
+    cached_answer,
+    list_results,
+    sea_state,
+    store_answer,
+    stored_result,
+    through_cache,
+)
 from solver.constants import knots_to_m_s, m_s_to_knots
 from solver.errors import InputError
 from solver.ukc.tide import Constituent, HarmonicTide, WaterLevelSeries
@@ -26,9 +38,23 @@ from solver.ukc.transit import (
     evaluate_departure,
     route_from_waypoints,
     tidal_window,
+    window_departures,
 )
 
 MODEL_VERSION = "ukc-transit/1"
+JOB_KIND = "transit"
+RESULT_REF = "/v1/transits/{id}"
+MODES = ("auto", "inline", "job")
+"""``?mode=`` of ``POST /v1/transits``: by the estimated work, always inline, always a job."""
+
+WAVES_WORK = 4.0
+"""Work of one route point's check with waves (closed-form motions), in calm checks
+(measured: about 7 ms against 2 ms)."""
+EVALUATIONS_PER_CHECK = 1000.0
+"""Departure x route point evaluations of the swept water level done in the time of one calm
+check (about 2 us each, the answer's own size included)."""
+PROGRESS_REPORTS = 50
+"""At most this many progress reports of a transit job (each is a database write)."""
 
 
 def _posix(moment: datetime) -> float:
@@ -114,8 +140,39 @@ def _departure_out(answer, transit: Transit) -> dict:
                     **({"note": p.note} if p.note else {})} for p in answer.points]}
 
 
-def compute_transit(request: TransitRequest) -> dict:
+def departures(request: TransitRequest) -> int:
+    """How many departures the request evaluates (1, or the window's)."""
+    if request.window is None:
+        return 1
+    w = request.window
+    return window_departures(_posix(w.from_), _posix(w.to), w.step_s)
+
+
+def estimated_work(request: TransitRequest) -> float:
+    """The work of a transit in calm point checks (about 2 ms each), before computing it.
+
+    Each route point costs ``DEPTH_NODES`` checks (``solver.ukc.transit``), each
+    :data:`WAVES_WORK` times dearer with waves there, plus the sweep of the water level,
+    ``points x departures / EVALUATIONS_PER_CHECK``.  A point where the ship would be aground
+    at some level falls back to a check per departure; that cannot be known before the checks
+    and is not counted.
+    """
+    from solver.ukc.transit import DEPTH_NODES
+
+    checks = 0.0
+    for p in request.route.points:
+        waves = p.waves or request.waves
+        wavy = waves is not None and any(c.significant_height_m > 0
+                                         for c in waves.all_components())
+        checks += DEPTH_NODES * (WAVES_WORK if wavy else 1.0)
+    return checks + len(request.route.points) * departures(request) / EVALUATIONS_PER_CHECK
+
+
+def compute_transit(request: TransitRequest, progress=None) -> dict:
     """The answer to a resolved ``POST /v1/transits`` (without ``id``/``cached``).
+
+    ``progress``, if given, is called as ``progress(fraction, message)`` as the route points
+    are checked (a job's ``ctx.progress``, which may raise to stop it).
 
     Raises
     ------
@@ -128,12 +185,20 @@ def compute_transit(request: TransitRequest) -> dict:
     transit = build_transit(request)
     built = time.perf_counter()
     window_out = None
+    report = None
+    if progress is not None:
+        every = max(1, len(transit.points) // PROGRESS_REPORTS)
+
+        def report(done: int, total: int) -> None:
+            if done % every == 0 or done == total:
+                progress(0.95 * done / total, f"route point {done} of {total}")
     if request.departure is not None:
-        answer = evaluate_departure(transit, _posix(request.departure))
+        answer = evaluate_departure(transit, _posix(request.departure), progress=report)
         kind, verdict, warnings = "departure", answer.verdict, answer.warnings
     else:
         w = request.window
-        window = tidal_window(transit, _posix(w.from_), _posix(w.to), w.step_s)
+        window = tidal_window(transit, _posix(w.from_), _posix(w.to), w.step_s,
+                              progress=report)
         answer, kind, warnings = window.best, "window", window.warnings
         verdict = "go" if window.passes.any() else "no_go"
         window_out = {
@@ -174,8 +239,100 @@ def transit_through_cache(session_factory, request: TransitRequest,
                          compute_transit, ("ship",), api_key_id)
 
 
+def post_transit(engine, queue, request: TransitRequest, mode: str = "auto",
+                 inline_max_work: float = 500.0, api_key_id: str | None = None,
+                 max_attempts: int = 3) -> tuple[dict, int]:
+    """``POST /v1/transits``: the answer and its HTTP status, or the job and 202.
+
+    A transit stored before is served from the cache (200).  Otherwise it is computed here
+    (201) when ``mode`` is ``inline``, or ``auto`` and its :func:`estimated_work` is at most
+    ``inline_max_work``; else it is checked as far as it can be without the solver's checks
+    (route, water level covering the passage, channels, speeds: a 422 now, not a failed job)
+    and queued as a job of kind ``transit`` (202; an identical transit queued or running is
+    answered with its job, ``cached: true``).  The job stores its answer where an inline one
+    is stored, under the job's id, so ``GET /v1/transits/{job id}`` serves it once done.
+    """
+    factory = lambda: session_scope(engine)  # noqa: E731
+    resolved, key, answer = cached_answer(factory, request, canonical_transit, ("ship",))
+    if answer is not None:
+        return answer, 200
+    if mode == "inline" or (mode == "auto" and estimated_work(resolved) <= inline_max_work):
+        answer, created = store_answer(factory, key, "transit", request, resolved,
+                                       compute_transit(resolved), api_key_id=api_key_id)
+        return answer, 201 if created else 200
+    check_transit(resolved)
+    with factory() as session:
+        existing = repository.find_live_job(session, JOB_KIND, key)
+        if existing is not None and existing.status != "done":
+            return {**job_out(existing), "cached": True}, 202
+    job = submit_job(engine, queue, JOB_KIND, {"request": resolved.model_dump(
+        mode="json", by_alias=True, exclude_none=True), "request_hash": key},
+        api_key_id=api_key_id, max_attempts=max_attempts, request_hash=key,
+        result_ref=RESULT_REF)
+    return {**job, "cached": False}, 202
+
+
+def check_transit(request: TransitRequest) -> None:
+    """Refuse (``SolverError``) what the transit would refuse before its first check: the
+    route, channels and speeds, and a water level that does not cover every departure's
+    passage."""
+    transit = build_transit(request)
+    offsets = transit.arrival_offsets_s
+    if request.departure is not None:
+        first = last = _posix(request.departure)
+    else:
+        first = _posix(request.window.from_)
+        last = first + (departures(request) - 1) * request.window.step_s
+    transit.water_level.covers(first, last + float(offsets[-1]))
+
+
+def run_transit_job(payload: dict, session_factory, job_id: str, api_key_id: str | None,
+                    progress=None) -> dict:
+    """The ``transit`` job: compute the queued request and store it under the job's id (or
+    find it stored already, by an earlier attempt or an identical inline request).  Returns
+    the job's result document: ``transit_id``, ``verdict`` and whether it was ``cached``."""
+    import json
+
+    request = TransitRequest.model_validate_json(json.dumps(payload["request"]))
+    key = payload["request_hash"]
+    with session_factory() as session:
+        row = repository.find_ukc_check(session, key)
+        if row is not None:
+            return {"transit_id": row.id, "verdict": row.verdict, "cached": True}
+    answer = compute_transit(request, progress=progress)
+    stored, created = store_answer(session_factory, key, "transit", request, request, answer,
+                                   api_key_id=api_key_id, job_id=job_id, result_id=job_id)
+    return {"transit_id": stored["id"], "verdict": stored["verdict"], "cached": not created}
+
+
+class TransitPending(Exception):
+    """The transit's job is not done: ``job`` (as the API shows it) says how far it is."""
+
+    def __init__(self, job: dict):
+        super().__init__(job["status"])
+        self.job = job
+
+
 def stored_transit(session, transit_id: str) -> dict:
-    return stored_result(session, transit_id, "transit")
+    """A stored transit by id -- its own, or the id of the job that computes it.
+
+    Raises
+    ------
+    NotFound
+        No transit and no transit job of that id.
+    TransitPending
+        The job is queued or running, failed or was cancelled.
+    """
+    try:
+        return stored_result(session, transit_id, "transit")
+    except NotFound:
+        job = repository.get_job(session, transit_id)
+        if job is None or job.kind != JOB_KIND:
+            raise
+        result = job.result if job.status == "done" else None
+        if result and result.get("transit_id") and result["transit_id"] != transit_id:
+            return stored_result(session, result["transit_id"], "transit")
+        raise TransitPending(job_out(job)) from None
 
 
 def list_transits(session, limit: int, offset: int, ship: str | None) -> dict:

@@ -205,24 +205,42 @@ def canonical_check(request: UkcCheckRequest) -> dict:
     return {"model": MODEL_VERSION, "problem": "ukc_check", **rounded(data)}
 
 
+def cached_answer(session_factory, request, canonical, fields: tuple[str, ...]):
+    """``(resolved, key, answer)``: the request with its stored ships resolved (``fields``),
+    the hash of its canonical form, and the stored answer to it (``None`` if there is none)."""
+    with session_factory() as session:
+        resolved = resolve_stored_ships(request, session, fields=fields)
+        key = request_hash(canonical(resolved))
+        row = repository.find_ukc_check(session, key)
+        if row is None:
+            return resolved, key, None
+        return resolved, key, {**row.result, "id": row.id, "cached": True,
+                               "ship_name": request.ship.name}
+
+
+def store_answer(session_factory, key: str, kind: str, request, resolved, answer: dict,
+                 api_key_id: str | None = None, job_id: str | None = None,
+                 result_id: str | None = None) -> tuple[dict, bool]:
+    """Store a computed check or transit (once, even when two requests race): the answer as
+    served (``id``, ``cached``) and whether this call stored it."""
+    with session_factory() as session:
+        row, created = repository.store_ukc_check(
+            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
+            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id,
+            job_id=job_id, id=result_id)
+        return {**row.result, "id": row.id, "cached": not created}, created
+
+
 def through_cache(session_factory, request, kind: str, canonical, compute,
                   fields: tuple[str, ...], api_key_id: str | None = None) -> tuple[dict, bool]:
     """The answer to a check (``kind`` ``point``) or transit request and whether it was newly
     computed: stored ships resolved (``fields``), the canonical form's hash looked up, else
     ``compute`` run and the answer stored (once, even when two requests race)."""
-    with session_factory() as session:
-        resolved = resolve_stored_ships(request, session, fields=fields)
-        key = request_hash(canonical(resolved))
-        row = repository.find_ukc_check(session, key)
-        if row is not None:
-            return {**row.result, "id": row.id, "cached": True,
-                    "ship_name": request.ship.name}, False
-    answer = compute(resolved)
-    with session_factory() as session:
-        row, created = repository.store_ukc_check(
-            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
-            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
-        return {**row.result, "id": row.id, "cached": not created}, created
+    resolved, key, answer = cached_answer(session_factory, request, canonical, fields)
+    if answer is not None:
+        return answer, False
+    return store_answer(session_factory, key, kind, request, resolved, compute(resolved),
+                        api_key_id=api_key_id)
 
 
 def check_through_cache(session_factory, request: UkcCheckRequest,

@@ -228,8 +228,8 @@ def _lagrange(nodes: np.ndarray, values: np.ndarray, x: np.ndarray) -> np.ndarra
     return out
 
 
-def _models(transit: Transit, departures_s: np.ndarray) -> tuple[list[_PointModel], np.ndarray,
-                                                                   np.ndarray]:
+def _models(transit: Transit, departures_s: np.ndarray, progress=None
+            ) -> tuple[list[_PointModel], np.ndarray, np.ndarray]:
     offsets = transit.arrival_offsets_s
     times = departures_s[:, None] + offsets[None, :]
     level = transit.water_level
@@ -242,7 +242,11 @@ def _models(transit: Transit, departures_s: np.ndarray) -> tuple[list[_PointMode
         i = int(dry[0][1])
         raise InputError(f"route.points[{i}].charted_depth_m", "the water level falls below "
                          "the bottom there (no water at all): check the datum of the levels")
-    models = [_PointModel(transit, j, depths[:, j]) for j in range(len(transit.points))]
+    models = []
+    for j in range(len(transit.points)):
+        models.append(_PointModel(transit, j, depths[:, j]))
+        if progress is not None:
+            progress(j + 1, len(transit.points))
     return models, times, levels
 
 
@@ -317,27 +321,42 @@ def _departure(transit: Transit, models, departure_s: float, times, levels, nets
                            tuple(dict.fromkeys(warnings)))
 
 
-def evaluate_departure(transit: Transit, departure_s: float) -> DepartureAnswer:
-    """The UKC at every route point for one departure time (POSIX s)."""
+def evaluate_departure(transit: Transit, departure_s: float, progress=None) -> DepartureAnswer:
+    """The UKC at every route point for one departure time (POSIX s).
+
+    ``progress``, if given, is called as ``progress(done, total)`` after each route point's
+    checks (it may raise to stop the evaluation).
+    """
     t0 = finite_number(departure_s, "departure")
-    models, times, levels = _models(transit, np.array([t0]))
+    models, times, levels = _models(transit, np.array([t0]), progress)
     margins, nets, depths = _margins(transit, models, levels)
     return _departure(transit, models, t0, times[0], levels[0], nets[0], margins[0], depths[0])
 
 
-def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float) -> WindowAnswer:
-    """Departures from ``start_s`` to ``end_s`` every ``step_s``: which pass, the open
-    intervals (from the first to the last passing departure of each run), the latest safe
-    departure, and the departure with the largest margin in detail."""
+def window_departures(start_s: float, end_s: float, step_s: float) -> int:
+    """How many departures a window from ``start_s`` to ``end_s`` every ``step_s`` holds (both
+    ends when the span is a whole number of steps)."""
     step = positive(step_s, "window.step_s")
     if not end_s >= start_s:
         raise InputError("window.to", "must not be before window.from")
-    n = int(math.floor((end_s - start_s) / step + 1e-9)) + 1
+    return int(math.floor((end_s - start_s) / step + 1e-9)) + 1
+
+
+def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float,
+                 progress=None) -> WindowAnswer:
+    """Departures from ``start_s`` to ``end_s`` every ``step_s``: which pass, the open
+    intervals (from the first to the last passing departure of each run), the latest safe
+    departure, and the departure with the largest margin in detail.
+
+    ``progress``, if given, is called as ``progress(done, total)`` after each route point's
+    checks (it may raise to stop the evaluation)."""
+    n = window_departures(start_s, end_s, step_s)
+    step = float(step_s)
     if n * len(transit.points) > MAX_EVALUATIONS:
         raise InputError("window.step_s", f"{n} departures x {len(transit.points)} points is "
                          f"more than {MAX_EVALUATIONS:,} evaluations: take a longer step")
     departures = start_s + step * np.arange(n)
-    models, times, levels = _models(transit, departures)
+    models, times, levels = _models(transit, departures, progress)
     margins, nets, depths = _margins(transit, models, levels)
     overall = margins.min(axis=1)
     passes = overall >= 0.0
@@ -364,4 +383,4 @@ def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float) 
 
 
 __all__ = ["DepartureAnswer", "PointAnswer", "RoutePoint", "Transit", "WindowAnswer",
-           "evaluate_departure", "route_from_waypoints", "tidal_window"]
+           "evaluate_departure", "route_from_waypoints", "tidal_window", "window_departures"]
