@@ -138,3 +138,108 @@ def test_a_transit_whose_solver_term_turns_nan_is_a_clean_422_and_not_stored(cli
     assert detail["type"] == "not_finite" and detail["field"].startswith("result.")
     assert "null" not in refused.text and "NaN" not in refused.text
     assert client.get("/v1/transits").json()["total"] == 0
+
+
+PROFILE = [{"chainage_m": 5000.0, "charted_depth_m": 12.2},
+           {"chainage_m": 6500.0, "charted_depth_m": 13.4},
+           {"chainage_m": 8000.0, "charted_depth_m": 12.9}]
+"""A survey along the leg from the Bar (4000 m, 12.6 m) to the Inner channel (9000 m, 13.1 m)."""
+EXPECTED_DEPTHS = {
+    # each sample at its own depth
+    "linear": [12.6, 12.2, 13.4, 12.9],
+    # each at the least of the segments beside it: Bar min(12.6, 12.2); 5000 m min(12.6, 12.2,
+    # 13.4); 6500 m min(12.2, 13.4, 12.9); 8000 m min(13.4, 12.9, 13.1 at the Inner channel)
+    "least": [12.2, 12.2, 12.2, 12.9],
+}
+
+
+def profile_body(between: str, profile) -> dict:
+    body = copy.deepcopy(WINDOW)
+    body["window"] = {"from": "2026-12-26T00:00:00Z", "to": "2026-12-26T12:00:00Z",
+                      "step_s": 1200}
+    body["route"]["points"][1]["depth_profile"] = profile
+    body["route"]["depth_between"] = between
+    return body
+
+
+def brute_force_body(between: str) -> dict:
+    """The same leg as separate route points, at the depths the rule gives them."""
+    body = profile_body(between, None)
+    points = body["route"]["points"]
+    bar = points[1]
+    bar.pop("depth_profile")
+    depths = EXPECTED_DEPTHS[between]
+    samples = [{**bar, "name": None, "chainage_m": s["chainage_m"], "charted_depth_m": d}
+               for s, d in zip(PROFILE, depths[1:], strict=True)]
+    points[1:2] = [{**bar, "charted_depth_m": depths[0]}, *samples]
+    return body
+
+
+def numbers(answer: dict) -> dict:
+    keys = ("chainage_m", "time", "water_level_m", "depth_m", "net_ukc_m", "margin_m",
+            "keel_point", "limiting_term", "allowances", "verdict")
+    return {"points": [{k: p[k] for k in keys} for p in answer["departure"]["points"]],
+            "departures": answer["window"]["departures"], "open": answer["window"]["open"],
+            "verdict": answer["verdict"]}
+
+
+@pytest.mark.parametrize("between", ["least", "linear"])
+def test_a_depth_profile_is_its_samples_evaluated_as_separate_route_points(between):
+    from app.schemas.transit import TransitRequest
+    from app.services.transit import compute_transit
+
+    def solve(body):
+        return compute_transit(TransitRequest.model_validate_json(json.dumps(body)))
+
+    with_profile = solve(profile_body(between, PROFILE))
+    brute = solve(brute_force_body(between))
+    assert [p["chainage_m"] for p in with_profile["departure"]["points"]] == [
+        0.0, 4000.0, 5000.0, 6500.0, 8000.0, 9000.0, 15000.0]
+    assert numbers(with_profile) == numbers(brute)
+    charted = [p["depth_m"] - p["water_level_m"] for p in with_profile["departure"]["points"]]
+    assert charted[1:5] == pytest.approx(EXPECTED_DEPTHS[between])
+    # the CSV form is the same profile
+    text = "chainage_m,charted_depth_m\n" + "".join(
+        f"{s['chainage_m']},{s['charted_depth_m']}\n" for s in PROFILE)
+    assert numbers(solve(profile_body(between, text))) == numbers(with_profile)
+
+
+def test_the_least_rule_is_never_deeper_than_linear_and_a_shoal_between_samples_counts(client):
+    least = client.post("/v1/transits", json=profile_body("least", PROFILE)).json()
+    linear = client.post("/v1/transits", json=profile_body("linear", PROFILE)).json()
+    assert least["id"] != linear["id"]  # the rule is part of the cached request
+    pairs = list(zip(least["window"]["departures"], linear["window"]["departures"],
+                     strict=True))
+    assert all(a["margin_m"] <= b["margin_m"] + 1e-12 for a, b in pairs)
+    assert any(a["margin_m"] < b["margin_m"] - 1e-3 for a, b in pairs)  # the shoal counts
+
+
+@pytest.mark.parametrize(("profile", "field", "words"), [
+    ([{"chainage_m": 9500.0, "charted_depth_m": 12.0}], "route.points[1].depth_profile[0]"
+     ".chainage_m", "not inside the leg"),
+    ([{"chainage_m": 4000.0, "charted_depth_m": 12.0}], "route.points[1].depth_profile[0]"
+     ".chainage_m", "not inside the leg"),
+    ([{"chainage_m": 6000.0, "charted_depth_m": 12.0},
+      {"chainage_m": 5000.0, "charted_depth_m": 12.0}], "route.points[1].depth_profile",
+     "must increase"),
+    ([{"chainage_m": 6000.0, "charted_depth_m": 0.0}], "route.points[1].depth_profile[0]"
+     ".charted_depth_m", "greater than or equal to 0.1"),
+    ("5000,12.0\n6000,1e9\n", "route.points[1].depth_profile", "line 2: charted_depth_m"),
+    ("5000;12.0\n", "route.points[1].depth_profile", "line 1"),
+    ("", "route.points[1].depth_profile", "no chainage_m,charted_depth_m line"),
+    ([], "route.points[1].depth_profile", "at least 1 item"),
+])
+def test_a_bad_depth_profile_is_a_422_naming_the_field(client, profile, field, words):
+    refused = client.post("/v1/transits", json=profile_body("least", profile))
+    assert refused.status_code == 422, refused.text
+    detail = refused.json()["detail"][0]
+    assert detail["field"] == field and words in detail["reason"], detail
+
+
+def test_the_last_route_point_takes_no_depth_profile(client):
+    body = profile_body("least", None)
+    body["route"]["points"][1].pop("depth_profile")
+    body["route"]["points"][-1]["depth_profile"] = PROFILE
+    refused = client.post("/v1/transits", json=body)
+    assert refused.status_code == 422
+    assert "last route point starts no leg" in refused.json()["detail"][0]["reason"]

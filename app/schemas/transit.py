@@ -5,7 +5,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Literal
 
-from pydantic import AwareDatetime, Field, model_validator
+from pydantic import AwareDatetime, Field, field_validator, model_validator
 
 from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.ukc import (
@@ -24,6 +24,67 @@ Moment = Annotated[AwareDatetime, Field(strict=False)]
 
 MAX_ROUTE_POINTS = 2000
 MAX_SERIES = 100_000
+MAX_PROFILE_SAMPLES = 5000
+"""Most samples of one leg's depth profile."""
+CHARTED_DEPTH_RANGE_M = (0.1, 1000.0)
+"""Charted depths a route point or a profile sample may give, m below chart datum."""
+
+
+class DepthSample(RequestModel):
+    """One sample of a leg's depth profile."""
+
+    chainage_m: float = bounded(0.0, 2e7, description=(
+        "Distance along the route (from its first point), m: inside the leg, after the leg's "
+        "own point and before the next one."))
+    charted_depth_m: float = bounded(*CHARTED_DEPTH_RANGE_M, description=(
+        "Controlling charted depth at this chainage, m below chart datum."))
+
+
+def parse_depth_profile_csv(text: str) -> list[DepthSample]:
+    """A depth profile given as CSV text: ``chainage_m,charted_depth_m`` lines (an optional
+    header line of those names; blank lines skipped).
+
+    Raises
+    ------
+    ValueError
+        Naming the line and the reason (not two numbers, a depth out of range).
+    """
+    import csv
+    import io
+    import math
+
+    samples = []
+    for number, row in enumerate(csv.reader(io.StringIO(text)), start=1):
+        cells = [c.strip() for c in row]
+        if not any(cells):
+            continue
+        if number == 1 and [c.lower() for c in cells] == ["chainage_m", "charted_depth_m"]:
+            continue
+        if len(cells) != 2:
+            raise ValueError(f"line {number}: expected chainage_m,charted_depth_m (got "
+                             f"{len(cells)} values)")
+        try:
+            chainage, depth = (float(c) for c in cells)
+        except ValueError:
+            raise ValueError(f"line {number}: {','.join(cells)[:60]!r} is not two numbers"
+                             ) from None
+        low, high = CHARTED_DEPTH_RANGE_M
+        if not (math.isfinite(chainage) and 0.0 <= chainage <= 2e7):
+            raise ValueError(f"line {number}: chainage_m must be 0 to 2e7 m (got {chainage:g})")
+        if not (math.isfinite(depth) and low <= depth <= high):
+            raise ValueError(f"line {number}: charted_depth_m must be {low:g} to {high:g} m "
+                             f"(got {depth:g})")
+        samples.append(DepthSample(chainage_m=chainage, charted_depth_m=depth))
+        if len(samples) > MAX_PROFILE_SAMPLES:
+            raise ValueError(f"at most {MAX_PROFILE_SAMPLES} samples per leg")
+    if not samples:
+        raise ValueError("the CSV holds no chainage_m,charted_depth_m line")
+    return samples
+
+
+ProfileSamples = Annotated[list[DepthSample], Field(min_length=1,
+                                                    max_length=MAX_PROFILE_SAMPLES)]
+ProfileCsv = Annotated[str, Field(min_length=1, max_length=MAX_PROFILE_SAMPLES * 40)]
 
 
 class RoutePointSpec(RequestModel):
@@ -34,7 +95,7 @@ class RoutePointSpec(RequestModel):
         "Distance along the route, m."))
     lat_deg: float | None = bounded(-90.0, 90.0, default=None, description="Latitude, deg N.")
     lon_deg: float | None = bounded(-180.0, 180.0, default=None, description="Longitude, deg E.")
-    charted_depth_m: float = bounded(0.1, 1000.0, description=(
+    charted_depth_m: float = bounded(*CHARTED_DEPTH_RANGE_M, description=(
         "Controlling charted depth here, m below chart datum."))
     channel: ChannelSpec = Field(default_factory=OpenChannel)
     speed_kn: float | None = bounded(0.0, 40.0, low_open=True, default=None, description=(
@@ -42,6 +103,36 @@ class RoutePointSpec(RequestModel):
     heading_deg: float | None = bounded(-360.0, 360.0, default=None, description=(
         "Course on the leg from here, deg true (default: from the waypoints; 0 by chainage)."))
     waves: WavesSpec | None = Field(None, description="The sea here (default: the transit's).")
+    depth_profile: ProfileSamples | ProfileCsv | None = Field(
+        None, description=(
+            "Charted depths along the leg from here, beside charted_depth_m (the depth at this "
+            "point): a list of {chainage_m, charted_depth_m}, or CSV text of "
+            "`chainage_m,charted_depth_m` lines; chainages increasing, after this point's and "
+            "before the next one's. The leg is evaluated at every sample (route.depth_between "
+            "says how the depth runs between them)."))
+
+    @field_validator("depth_profile", mode="before")
+    @classmethod
+    def _profile_csv(cls, value):
+        if isinstance(value, str):
+            if len(value) > MAX_PROFILE_SAMPLES * 40:
+                raise ValueError(f"a CSV profile of at most {MAX_PROFILE_SAMPLES * 40} "
+                                 "characters")
+            return parse_depth_profile_csv(value)
+        return value
+
+    @field_validator("depth_profile")
+    @classmethod
+    def _profile(cls, value):
+        if value is None:
+            return None
+        samples = value
+        for k in range(1, len(samples)):
+            if not samples[k].chainage_m > samples[k - 1].chainage_m:
+                raise ValueError(f"sample {k}: chainages must increase along the profile "
+                                 f"({samples[k].chainage_m:g} m after "
+                                 f"{samples[k - 1].chainage_m:g} m)")
+        return samples
 
     @model_validator(mode="after")
     def _where(self):
@@ -56,12 +147,21 @@ class RoutePointSpec(RequestModel):
 
 class RouteSpec(RequestModel):
     points: list[RoutePointSpec] = Field(min_length=2, max_length=MAX_ROUTE_POINTS)
+    depth_between: Literal["least", "linear"] = Field("least", description=(
+        "How the charted depth runs between the samples of a leg's depth_profile (the leg's "
+        "point and the next route point bounding it): least (default, conservative) -- each "
+        "segment between two samples is as shallow as its shallower end, so each sample is "
+        "evaluated at the least depth of the segments beside it; linear -- linear between "
+        "samples, each sample evaluated at its own depth."))
 
     @model_validator(mode="after")
     def _one_kind(self):
         kinds = {p.chainage_m is not None for p in self.points}
         if len(kinds) > 1:
             raise ValueError("give every point by chainage_m or every point by lat_deg/lon_deg")
+        if self.points[-1].depth_profile is not None:
+            raise ValueError(f"points[{len(self.points) - 1}].depth_profile: the last route "
+                             "point starts no leg")
         return self
 
 

@@ -36,6 +36,7 @@ from solver.ukc.transit import (
     RoutePoint,
     Transit,
     evaluate_departure,
+    profile_depths,
     route_from_waypoints,
     tidal_window,
     window_departures,
@@ -84,6 +85,7 @@ def build_transit(request: TransitRequest) -> Transit:
                                                 [p.lon_deg for p in points])
     route = []
     for i, p in enumerate(points):
+        leg = _leg_samples(request, i, chainage)
         waves = p.waves or request.waves
         speed = p.speed_kn
         if speed is None:  # the ship's speed; at the last point, the last leg's
@@ -93,21 +95,22 @@ def build_transit(request: TransitRequest) -> Transit:
             channel = build_channel(p.channel)
         except InputError as exc:
             raise InputError(f"route.points[{i}].channel.{exc.field}", exc.reason) from exc
-        if getattr(channel, "outer_depth_m", 0.0) >= p.charted_depth_m:
-            raise InputError(f"route.points[{i}].channel.outer_depth_m", "the charted depth "
-                             "beside the trench must be less than the trench's")
+        for field, _, depth, _ in leg:
+            if getattr(channel, "outer_depth_m", 0.0) >= depth:
+                raise InputError(f"route.points[{i}].channel.outer_depth_m", "the charted "
+                                 "depth beside the trench must be less than the trench's"
+                                 + (f" ({field}: {depth:g} m)" if "profile" in field else ""))
         if knots_to_m_s(speed) < MIN_LEG_SPEED_M_S and i < len(points) - 1:
             field = f"route.points[{i}].speed_kn" if p.speed_kn is not None else "ship.speed_kn"
             raise InputError(field, f"a leg needs a speed of at least "
                              f"{m_s_to_knots(MIN_LEG_SPEED_M_S):.2f} kn to be sailed")
-        sea = None
-        if waves is not None and any(c.significant_height_m > 0 for c in waves.all_components()):
-            sea = sea_state(waves, p.charted_depth_m)
-        route.append(RoutePoint(chainage_m=float(chainage[i]), charted_depth_m=p.charted_depth_m,
-                                speed_m_s=knots_to_m_s(speed),
-                                heading_deg=float(p.heading_deg if p.heading_deg is not None
-                                                  else course[i]),
-                                channel=channel, waves=sea, name=p.name or f"point {i}"))
+        wavy = waves is not None and any(c.significant_height_m > 0
+                                         for c in waves.all_components())
+        for _, at, depth, name in leg:
+            route.append(RoutePoint(
+                chainage_m=at, charted_depth_m=depth, speed_m_s=knots_to_m_s(speed),
+                heading_deg=float(p.heading_deg if p.heading_deg is not None else course[i]),
+                channel=channel, waves=sea_state(waves, depth) if wavy else None, name=name))
     level = request.water_level
     if level.series is not None:
         water = WaterLevelSeries(times_s=[_posix(s.time) for s in level.series],
@@ -123,6 +126,31 @@ def build_transit(request: TransitRequest) -> Transit:
                                    for c in level.constituents), level.mean_level_m, latitude,
                              level.residual_m)
     return Transit(base=base, points=tuple(route), water_level=water)
+
+
+def _leg_samples(request: TransitRequest, i: int, chainage) -> list[tuple[str, float, float,
+                                                                        str]]:
+    """Where the leg from route point ``i`` is evaluated: ``(field, chainage_m,
+    charted_depth_m, name)`` of the point itself and of each sample of its depth profile
+    (depths by ``route.depth_between``, :func:`solver.ukc.transit.profile_depths`)."""
+    points = request.route.points
+    p = points[i]
+    name = p.name or f"point {i}"
+    start = float(chainage[i])
+    if p.depth_profile is None:
+        return [(f"route.points[{i}].charted_depth_m", start, p.charted_depth_m, name)]
+    end = float(chainage[i + 1])
+    for k, sample in enumerate(p.depth_profile):
+        if not start < sample.chainage_m < end:
+            raise InputError(f"route.points[{i}].depth_profile[{k}].chainage_m",
+                             f"{sample.chainage_m:g} m is not inside the leg from this point "
+                             f"({start:.1f} m) to the next ({end:.1f} m)")
+    depths = profile_depths(p.charted_depth_m, [s.charted_depth_m for s in p.depth_profile],
+                            points[i + 1].charted_depth_m, request.route.depth_between)
+    return [(f"route.points[{i}].charted_depth_m", start, float(depths[0]), name)] + [
+        (f"route.points[{i}].depth_profile[{k}].charted_depth_m", float(sample.chainage_m),
+         float(depths[k + 1]), f"{name} @ {sample.chainage_m:.0f} m")
+        for k, sample in enumerate(p.depth_profile)]
 
 
 def _departure_out(answer, transit: Transit) -> dict:
@@ -151,21 +179,24 @@ def departures(request: TransitRequest) -> int:
 def estimated_work(request: TransitRequest) -> float:
     """The work of a transit in calm point checks (about 2 ms each), before computing it.
 
-    Each route point costs ``DEPTH_NODES`` checks (``solver.ukc.transit``), each
-    :data:`WAVES_WORK` times dearer with waves there, plus the sweep of the water level,
+    Each route point (and each sample of a leg's depth profile) costs ``DEPTH_NODES``
+    checks (``solver.ukc.transit``), each :data:`WAVES_WORK` times dearer with waves there,
+    plus the sweep of the water level,
     ``points x departures / EVALUATIONS_PER_CHECK``.  A point where the ship would be aground
     at some level falls back to a check per departure; that cannot be known before the checks
     and is not counted.
     """
     from solver.ukc.transit import DEPTH_NODES
 
-    checks = 0.0
+    checks, evaluated = 0.0, 0
     for p in request.route.points:
         waves = p.waves or request.waves
         wavy = waves is not None and any(c.significant_height_m > 0
                                          for c in waves.all_components())
-        checks += DEPTH_NODES * (WAVES_WORK if wavy else 1.0)
-    return checks + len(request.route.points) * departures(request) / EVALUATIONS_PER_CHECK
+        here = 1 + len(p.depth_profile or ())  # the point and its leg's profile samples
+        checks += here * DEPTH_NODES * (WAVES_WORK if wavy else 1.0)
+        evaluated += here
+    return checks + evaluated * departures(request) / EVALUATIONS_PER_CHECK
 
 
 def compute_transit(request: TransitRequest, progress=None) -> dict:

@@ -112,6 +112,50 @@ def route_from_waypoints(lat_deg, lon_deg) -> tuple[np.ndarray, np.ndarray]:
     return chainage, course
 
 
+DEPTH_BETWEEN = ("least", "linear")
+
+
+def profile_depths(start_depth_m: float, depths_m, next_depth_m: float,
+                   between: str = "least") -> np.ndarray:
+    """The depths a leg with a depth profile is evaluated at: its own point's, then each
+    sample's.
+
+    Parameters
+    ----------
+    start_depth_m : float
+        Charted depth at the leg's own point, m.
+    depths_m : array_like
+        Charted depths of the profile's samples, in chainage order, m.
+    next_depth_m : float
+        Charted depth at the next route point (where the leg ends), m.
+    between : {"least", "linear"}
+        How the depth runs between two consecutive samples (the leg's point, the samples,
+        the next route point).  ``"linear"``: linearly, as between soundings; the net UKC
+        then varies between its values at the two ends (it is monotone in the depth, and the
+        water level hardly moves while the ship sails one segment), so each sample is taken
+        at its own depth.  ``"least"`` (conservative): the bottom between two samples is not
+        known, and a shoal may lie anywhere between them, so each segment is taken as
+        shallow as its shallower end; a sample (and the leg's own point) is then evaluated
+        at the least depth of the segments beside it -- ``min(d[k-1], d[k], d[k+1])``, the
+        leg's point with the segment after it only (the one before it belongs to the
+        previous leg).
+
+    Returns
+    -------
+    ndarray
+        ``1 + len(depths_m)`` depths, m: the leg's point's, then each sample's.
+    """
+    if between not in DEPTH_BETWEEN:
+        raise InputError("route.depth_between", f"must be one of {', '.join(DEPTH_BETWEEN)} "
+                         f"(got {between!r})")
+    d = np.concatenate([[float(start_depth_m)], np.asarray(depths_m, dtype=float),
+                        [float(next_depth_m)]])
+    if between == "linear":
+        return d[:-1].copy()
+    left = np.concatenate([[d[0]], d[:-2]])  # the leg's point has no left segment here
+    return np.minimum(np.minimum(left, d[:-1]), d[1:])
+
+
 @dataclass(frozen=True)
 class PointAnswer:
     """One route point at one departure."""
@@ -382,5 +426,6 @@ def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float,
         best=detail, warnings=detail.warnings)
 
 
-__all__ = ["DepartureAnswer", "PointAnswer", "RoutePoint", "Transit", "WindowAnswer",
+__all__ = ["DEPTH_BETWEEN", "DepartureAnswer", "PointAnswer", "RoutePoint", "Transit",
+           "WindowAnswer", "profile_depths",
            "evaluate_departure", "route_from_waypoints", "tidal_window", "window_departures"]
