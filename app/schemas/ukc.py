@@ -10,6 +10,7 @@ from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.ship import ShipSpec
 from app.schemas.water import ChannelSpec, OpenChannel
 from solver.ukc.check import MOTION_METHODS, SQUAT_METHODS
+from solver.ukc.gyration import SHIP_TYPES
 from solver.ukc.policy import POLICY_PRESETS
 
 
@@ -43,9 +44,17 @@ class UkcShipSpec(ShipSpec):
         "Bilge radius, m (default from the midship coefficient)."))
     roll_radius_m: float | None = bounded(0.01, 40.0, default=None, description=(
         "Roll radius of gyration with the added inertia (the one that sets the roll period), "
-        "m (default from the IMO weather criterion's roll period)."))
+        "m (default by ship_type)."))
     pitch_radius_m: float | None = bounded(0.01, 200.0, default=None, description=(
-        "Pitch radius of gyration of the mass, m (default L / sqrt(12))."))
+        "Pitch radius of gyration of the mass, m (default by ship_type)."))
+    ship_type: Literal[SHIP_TYPES] = Field("unspecified", description=(
+        "Sets the default radii of gyration (the answer's defaults_used names the value and "
+        "its source): unspecified -- roll from the IMO 2008 IS Code weather criterion's roll "
+        "period (C = 0.373 + 0.023 B/d - 0.043 L/100), pitch L / sqrt(12); tanker, "
+        "bulk_carrier -- roll 1.15 x 0.35 B (IACS CSR 2015 Pt 1 Ch 4 Sec 3 [2.1.1], full "
+        "load, with the added inertia of its roll period 2.3 pi k_r / sqrt(g GM)), pitch "
+        "0.25 L (Journee & Massie 2001); container_ship, general_cargo, ro_ro_passenger, "
+        "lng_carrier -- roll from the IMO weather criterion, pitch 0.25 L."))
     roll_damping_fraction: float | None = bounded(0.0, 0.95, low_open=True, default=None,
                                                   description="Total roll damping, fraction "
                                                   "of critical (default 0.2).")

@@ -100,7 +100,7 @@ def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[
                    draft_fwd_m=s.draft_fwd_m, heading_deg=s.heading_deg,
                    draft_density_kg_m3=s.draft_density_kg_m3, gm_m=s.gm_m, kg_m=s.kg_m,
                    bilge_radius_m=s.bilge_radius_m, roll_radius_m=s.roll_radius_m,
-                   pitch_radius_m=s.pitch_radius_m,
+                   pitch_radius_m=s.pitch_radius_m, ship_type=s.ship_type,
                    roll_damping_fraction=s.roll_damping_fraction,
                    draft_uncertainty_m=s.draft_uncertainty_m, track_offset_m=s.track_offset_m,
                    hull_at=hull_refloater(s.hull))

@@ -102,6 +102,14 @@ SOURCE = ("Jensen, Mansour & Olsen 2004 closed-form heave, pitch (sec. 2, eqs 2.
           "roll (sec. 3), finite-depth incident wave (cosh/sinh decay of pressure and velocity)")
 
 
+def imo_roll_radius_m(lpp_m: float, beam_m: float, draft_m: float) -> float:
+    """Roll radius of gyration with the added inertia from the IMO weather criterion's roll
+    period ``T = 2 C B / sqrt(GM)``, ``C = 0.373 + 0.023 B/d - 0.043 L/100`` (IMO 2008, IS
+    Code Part A 2.3): ``r44 = C B sqrt(g) / pi``, m."""
+    c = 0.373 + 0.023 * beam_m / draft_m - 0.043 * lpp_m / 100.0
+    return c * beam_m * math.sqrt(GRAVITY_M_S2) / math.pi
+
+
 @dataclass(frozen=True)
 class MotionShip:
     """Particulars of a ship for the closed-form motions.
@@ -191,8 +199,7 @@ class MotionShip:
         """Roll radius of gyration with the added inertia, m (given or the IMO default)."""
         if self.roll_radius_m is not None:
             return self.roll_radius_m
-        c = 0.373 + 0.023 * self.beam_m / self.draft_m - 0.043 * self.lpp_m / 100.0
-        return c * self.beam_m * math.sqrt(GRAVITY_M_S2) / math.pi
+        return imo_roll_radius_m(self.lpp_m, self.beam_m, self.draft_m)
 
     @property
     def pitch_radius(self) -> float:

@@ -89,8 +89,11 @@ class UkcShip:
     bilge_radius_m : float, optional
         Default: from the midship coefficient (:func:`solver.ukc.loading.bilge_radius_m`).
     roll_radius_m, pitch_radius_m : float, optional
-        Radii of gyration, m: roll with the added inertia (default from the IMO weather
-        criterion's roll period), pitch of the mass (default L / sqrt(12)).
+        Radii of gyration, m: roll with the added inertia, pitch of the mass (defaults by
+        ``ship_type``, :func:`solver.ukc.gyration.default_radii`).
+    ship_type : str
+        One of :data:`solver.ukc.gyration.SHIP_TYPES` (default ``unspecified``: the roll
+        radius from the IMO weather criterion's roll period, pitch L / sqrt(12)).
     draft_uncertainty_m : float
         Allowance for the uncertainty of the drafts, m.
     track_offset_m : float
@@ -111,6 +114,7 @@ class UkcShip:
     bilge_radius_m: float | None = None
     roll_radius_m: float | None = None
     pitch_radius_m: float | None = None
+    ship_type: str = "unspecified"
     roll_damping_fraction: float | None = None
     draft_uncertainty_m: float = 0.0
     track_offset_m: float = 0.0
@@ -470,20 +474,26 @@ def wave_term(case: UkcCase, hull: SectionHull, speed: float, water: Water, poin
     if gm is None:
         raise InputError("ship.gm_m", "the metacentric height (gm_m) or kg_m is needed for the "
                          "roll in waves")
+    from solver.ukc.gyration import default_radii
+
+    typical = default_radii(case.ship.ship_type, hydro.lpp_m, hydro.beam_m, hydro.draft_m)
+    roll_radius, pitch_radius = case.ship.roll_radius_m, case.ship.pitch_radius_m
     ship_kwargs = dict(lpp_m=hydro.lpp_m, beam_m=hydro.beam_m, draft_m=hydro.draft_m,
                        block_coefficient=min(hydro.block_coefficient, 1.0), gm_m=gm, kg_m=kg,
-                       roll_radius_m=case.ship.roll_radius_m,
-                       pitch_radius_m=case.ship.pitch_radius_m,
+                       roll_radius_m=typical.roll_radius_m if roll_radius is None
+                       else roll_radius,
+                       pitch_radius_m=typical.pitch_radius_m if pitch_radius is None
+                       else pitch_radius,
                        waterplane_coefficient=min(hydro.waterplane_coefficient, 1.0))
     if case.ship.roll_damping_fraction is not None:
         ship_kwargs["roll_damping_fraction"] = case.ship.roll_damping_fraction
     motion_ship = MotionShip(**ship_kwargs)
-    if case.ship.roll_radius_m is None:
+    if roll_radius is None:
         defaults.append(f"ship.roll_radius_m: {motion_ship.roll_radius:.2f} m with the added "
-                        "inertia (from the IMO weather criterion's roll period)")
-    if case.ship.pitch_radius_m is None:
-        defaults.append(f"ship.pitch_radius_m: {motion_ship.pitch_radius:.2f} m (L / sqrt(12), "
-                        "a homogeneous box)")
+                        f"inertia, for ship_type {case.ship.ship_type} ({typical.roll_source})")
+    if pitch_radius is None:
+        defaults.append(f"ship.pitch_radius_m: {motion_ship.pitch_radius:.2f} m, for "
+                        f"ship_type {case.ship.ship_type} ({typical.pitch_source})")
     if case.ship.roll_damping_fraction is None:
         defaults.append(f"ship.roll_damping_fraction: {motion_ship.roll_damping_fraction:g} of "
                         "critical")
