@@ -15,8 +15,8 @@ from app.schemas.ukc import (
     PolicySpec,
     UkcShipSpec,
     WavesSpec,
-    bounded,
 )
+from app.schemas.units import MAX_DEPTH_M, MIN_DEPTH_M, quantity
 from app.schemas.water import ChannelSpec, OpenChannel
 
 Moment = Annotated[AwareDatetime, Field(strict=False)]
@@ -26,17 +26,15 @@ MAX_ROUTE_POINTS = 2000
 MAX_SERIES = 100_000
 MAX_PROFILE_SAMPLES = 5000
 """Most samples of one leg's depth profile."""
-CHARTED_DEPTH_RANGE_M = (0.1, 1000.0)
-"""Charted depths a route point or a profile sample may give, m below chart datum."""
 
 
 class DepthSample(RequestModel):
     """One sample of a leg's depth profile."""
 
-    chainage_m: float = bounded(0.0, 2e7, description=(
-        "Distance along the route (from its first point), m: inside the leg, after the leg's "
-        "own point and before the next one."))
-    charted_depth_m: float = bounded(*CHARTED_DEPTH_RANGE_M, description=(
+    chainage_m: quantity("m", ge=0.0, le=2e7) = Field(description=(
+        "Distance along the route (from its first point), m: inside the leg, after the leg's own "
+        "point and before the next one."))
+    charted_depth_m: quantity("m", ge=MIN_DEPTH_M, le=MAX_DEPTH_M) = Field(description=(
         "Controlling charted depth at this chainage, m below chart datum."))
 
 
@@ -68,7 +66,7 @@ def parse_depth_profile_csv(text: str) -> list[DepthSample]:
         except ValueError:
             raise ValueError(f"line {number}: {','.join(cells)[:60]!r} is not two numbers"
                              ) from None
-        low, high = CHARTED_DEPTH_RANGE_M
+        low, high = MIN_DEPTH_M, MAX_DEPTH_M
         if not (math.isfinite(chainage) and 0.0 <= chainage <= 2e7):
             raise ValueError(f"line {number}: chainage_m must be 0 to 2e7 m (got {chainage:g})")
         if not (math.isfinite(depth) and low <= depth <= high):
@@ -91,16 +89,17 @@ class RoutePointSpec(RequestModel):
     """A route point (``chainage_m``, or ``lat_deg`` + ``lon_deg``) and the leg from it."""
 
     name: str | None = Field(None, max_length=200)
-    chainage_m: float | None = bounded(0.0, 2e7, default=None, description=(
+    chainage_m: quantity("m", ge=0.0, le=2e7) | None = Field(None, description=(
         "Distance along the route, m."))
-    lat_deg: float | None = bounded(-90.0, 90.0, default=None, description="Latitude, deg N.")
-    lon_deg: float | None = bounded(-180.0, 180.0, default=None, description="Longitude, deg E.")
-    charted_depth_m: float = bounded(*CHARTED_DEPTH_RANGE_M, description=(
+    lat_deg: quantity("deg", ge=-90.0, le=90.0) | None = Field(None, description="Latitude, deg N.")
+    lon_deg: quantity("deg", ge=-180.0, le=180.0) | None = Field(None, description=(
+        "Longitude, deg E."))
+    charted_depth_m: quantity("m", ge=MIN_DEPTH_M, le=MAX_DEPTH_M) = Field(description=(
         "Controlling charted depth here, m below chart datum."))
     channel: ChannelSpec = Field(default_factory=OpenChannel)
-    speed_kn: float | None = bounded(0.0, 40.0, low_open=True, default=None, description=(
+    speed_kn: quantity("kn", gt=0.0, le=40.0) | None = Field(None, description=(
         "Speed on the leg from here (default: ship.speed_kn), kn."))
-    heading_deg: float | None = bounded(-360.0, 360.0, default=None, description=(
+    heading_deg: quantity("deg", ge=-360.0, le=360.0) | None = Field(None, description=(
         "Course on the leg from here, deg true (default: from the waypoints; 0 by chainage)."))
     waves: WavesSpec | None = Field(None, description="The sea here (default: the transit's).")
     depth_profile: ProfileSamples | ProfileCsv | None = Field(
@@ -167,13 +166,14 @@ class RouteSpec(RequestModel):
 
 class LevelSample(RequestModel):
     time: Moment = Field(description="ISO 8601 with a zone, e.g. 2026-12-26T06:00Z.")
-    water_level_m: float = bounded(-20.0, 20.0, description="Level above chart datum, m.")
+    water_level_m: quantity("m", ge=-20.0, le=20.0) = Field(description=(
+        "Level above chart datum, m."))
 
 
 class ConstituentSpec(RequestModel):
     name: str = Field(max_length=8, description="Standard name: M2, S2, N2, K1, O1, ...")
-    amplitude_m: float = bounded(0.0, 10.0, description="Amplitude, m.")
-    phase_deg: float = bounded(-360.0, 360.0, description="Greenwich phase lag, deg.")
+    amplitude_m: quantity("m", ge=0.0, le=10.0) = Field(description="Amplitude, m.")
+    phase_deg: quantity("deg", ge=-360.0, le=360.0) = Field(description="Greenwich phase lag, deg.")
 
 
 class WaterLevelSpec(RequestModel):
@@ -181,11 +181,11 @@ class WaterLevelSpec(RequestModel):
 
     series: list[LevelSample] | None = Field(None, min_length=2, max_length=MAX_SERIES)
     constituents: list[ConstituentSpec] | None = Field(None, min_length=1, max_length=68)
-    mean_level_m: float = bounded(-20.0, 20.0, default=0.0, description=(
+    mean_level_m: quantity("m", ge=-20.0, le=20.0) = Field(0.0, description=(
         "Z0 above chart datum, m (constituents)."))
-    latitude_deg: float | None = bounded(-90.0, 90.0, default=None, description=(
+    latitude_deg: quantity("deg", ge=-90.0, le=90.0) | None = Field(None, description=(
         "Station latitude (constituents; default: the route's first waypoint)."))
-    residual_m: float = bounded(-10.0, 10.0, default=0.0, description=(
+    residual_m: quantity("m", ge=-10.0, le=10.0) = Field(0.0, description=(
         "Surge or offset added to every level, m."))
 
     @model_validator(mode="after")
@@ -198,7 +198,7 @@ class WaterLevelSpec(RequestModel):
 class WindowSpec(RequestModel):
     from_: Moment = Field(alias="from", description="First departure (ISO 8601, zone).")
     to: Moment = Field(description="Last departure.")
-    step_s: float = bounded(60.0, 86400.0, default=600.0, description="Between departures, s.")
+    step_s: quantity("s", ge=60.0, le=86400.0) = Field(600.0, description="Between departures, s.")
 
     model_config = {**RequestModel.model_config, "populate_by_name": True}
 
@@ -261,7 +261,9 @@ TRANSIT_EXAMPLE_CHANNELS = {
              "draft_uncertainty_m": 0.05},
     "route": {"points": [
         {"chainage_m": 0.0, "charted_depth_m": 14.0,
-         "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 8.0}},
+         "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 8.0},
+         "depth_profile": [{"chainage_m": 2500.0, "charted_depth_m": 13.6},
+                           {"chainage_m": 4500.0, "charted_depth_m": 13.8}]},
         {"chainage_m": 6000.0, "charted_depth_m": 13.5,
          "channel": {"kind": "canal", "width_m": 500.0}},
         {"chainage_m": 9000.0, "charted_depth_m": 14.0}]},
@@ -293,9 +295,9 @@ class TransitRequest(RequestModel):
     ship: UkcShipSpec
     route: RouteSpec
     water_level: WaterLevelSpec
-    density_kg_m3: float = bounded(990.0, 1040.0, default=1025.0, description=(
+    density_kg_m3: quantity("kg/m^3", ge=990.0, le=1040.0) = Field(1025.0, description=(
         "Water density along the route, kg/m^3."))
-    nautical_bottom_offset_m: float = bounded(0.0, 10.0, default=0.0, description=(
+    nautical_bottom_offset_m: quantity("m", ge=0.0, le=10.0) = Field(0.0, description=(
         "Nautical bottom below the charted bottom, m."))
     waves: WavesSpec | None = None
     heel: HeelSpec | None = None

@@ -8,18 +8,11 @@ from pydantic import Field, field_validator, model_validator
 
 from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.ship import ShipSpec
+from app.schemas.units import quantity
 from app.schemas.water import ChannelSpec, OpenChannel
 from solver.ukc.check import MOTION_METHODS, SQUAT_METHODS
 from solver.ukc.gyration import SHIP_TYPES
 from solver.ukc.policy import POLICY_PRESETS
-
-
-def bounded(low: float, high: float, *, low_open: bool = False, description: str = "",
-            default=...):
-    """A float field in a physical range (declared in the schema)."""
-    limits = {"gt": low} if low_open else {"ge": low}
-    return Field(default, le=high, allow_inf_nan=False, description=description, **limits)
-
 
 COMPUTED_TERMS = frozenset({"squat", "heel", "wave_motion", "fresh_water", "draft_uncertainty"})
 """Allowance names the check computes itself (a fixed allowance may not take them)."""
@@ -28,24 +21,24 @@ COMPUTED_TERMS = frozenset({"squat", "heel", "wave_motion", "fresh_water", "draf
 class UkcShipSpec(ShipSpec):
     """A ship as loaded: the hull, speed, drafts as read and what heel and roll need."""
 
-    draft_fwd_m: float | None = bounded(0.05, 40.0, default=None, description=(
+    draft_fwd_m: quantity("m", ge=0.05, le=40.0) | None = Field(None, description=(
         "Draft at the forward perpendicular as read, m (default: the hull's own)."))
-    draft_aft_m: float | None = bounded(0.05, 40.0, default=None, description=(
+    draft_aft_m: quantity("m", ge=0.05, le=40.0) | None = Field(None, description=(
         "Draft at the aft perpendicular as read, m (default: the hull's own)."))
-    heading_deg: float = bounded(-360.0, 360.0, default=0.0, description=(
+    heading_deg: quantity("deg", ge=-360.0, le=360.0) = Field(0.0, description=(
         "Course, degrees true (0 north, 90 east): the waves' and wind's angle off the bow."))
-    draft_density_kg_m3: float = bounded(990.0, 1040.0, default=1025.0, description=(
+    draft_density_kg_m3: quantity("kg/m^3", ge=990.0, le=1040.0) = Field(1025.0, description=(
         "Density of the water the drafts were read in, kg/m^3."))
-    gm_m: float | None = bounded(0.01, 30.0, default=None, description=(
+    gm_m: quantity("m", ge=0.01, le=30.0) | None = Field(None, description=(
         "Transverse metacentric height, m (or kg_m)."))
-    kg_m: float | None = bounded(0.0, 60.0, default=None, description=(
+    kg_m: quantity("m", ge=0.0, le=60.0) | None = Field(None, description=(
         "Centre of gravity above the keel, m (or gm_m)."))
-    bilge_radius_m: float | None = bounded(0.0, 20.0, default=None, description=(
+    bilge_radius_m: quantity("m", ge=0.0, le=20.0) | None = Field(None, description=(
         "Bilge radius, m (default from the midship coefficient)."))
-    roll_radius_m: float | None = bounded(0.01, 40.0, default=None, description=(
-        "Roll radius of gyration with the added inertia (the one that sets the roll period), "
-        "m (default by ship_type)."))
-    pitch_radius_m: float | None = bounded(0.01, 200.0, default=None, description=(
+    roll_radius_m: quantity("m", ge=0.01, le=40.0) | None = Field(None, description=(
+        "Roll radius of gyration with the added inertia (the one that sets the roll period), m "
+        "(default by ship_type)."))
+    pitch_radius_m: quantity("m", ge=0.01, le=200.0) | None = Field(None, description=(
         "Pitch radius of gyration of the mass, m (default by ship_type)."))
     ship_type: Literal[SHIP_TYPES] = Field("unspecified", description=(
         "Sets the default radii of gyration (the answer's defaults_used names the value and "
@@ -55,10 +48,9 @@ class UkcShipSpec(ShipSpec):
         "load, with the added inertia of its roll period 2.3 pi k_r / sqrt(g GM)), pitch "
         "0.25 L (Journee & Massie 2001); container_ship, general_cargo, ro_ro_passenger, "
         "lng_carrier -- roll from the IMO weather criterion, pitch 0.25 L."))
-    roll_damping_fraction: float | None = bounded(0.0, 0.95, low_open=True, default=None,
-                                                  description="Total roll damping, fraction "
-                                                  "of critical (default 0.2).")
-    draft_uncertainty_m: float = bounded(0.0, 5.0, default=0.0, description=(
+    roll_damping_fraction: quantity("-", gt=0.0, le=0.95) | None = Field(None, description=(
+        "Total roll damping, fraction of critical (default 0.2)."))
+    draft_uncertainty_m: quantity("m", ge=0.0, le=5.0) = Field(0.0, description=(
         "Allowance for the uncertainty of the drafts, m."))
 
 
@@ -66,15 +58,15 @@ class UkcWaterSpec(RequestModel):
     """The water: ``charted_depth_m`` + ``water_level_m`` (above chart datum), or ``depth_m``
     (the water depth now)."""
 
-    charted_depth_m: float | None = bounded(0.1, 1000.0, default=None, description=(
+    charted_depth_m: quantity("m", ge=0.1, le=1000.0) | None = Field(None, description=(
         "Charted (controlling) depth below chart datum, m."))
-    water_level_m: float | None = bounded(-20.0, 20.0, default=None, description=(
+    water_level_m: quantity("m", ge=-20.0, le=20.0) | None = Field(None, description=(
         "Water level above chart datum, m (default 0 with charted_depth_m)."))
-    depth_m: float | None = bounded(0.1, 1000.0, default=None, description=(
+    depth_m: quantity("m", ge=0.1, le=1000.0) | None = Field(None, description=(
         "Water depth now, m (instead of charted_depth_m + water_level_m)."))
-    density_kg_m3: float = bounded(990.0, 1040.0, default=1025.0, description=(
+    density_kg_m3: quantity("kg/m^3", ge=990.0, le=1040.0) = Field(1025.0, description=(
         "Density of the water here, kg/m^3."))
-    nautical_bottom_offset_m: float = bounded(0.0, 10.0, default=0.0, description=(
+    nautical_bottom_offset_m: quantity("m", ge=0.0, le=10.0) = Field(0.0, description=(
         "Depth of the nautical bottom below the charted bottom (fluid mud), m."))
     channel: ChannelSpec = Field(default_factory=OpenChannel)
 
@@ -97,24 +89,26 @@ class UkcWaterSpec(RequestModel):
 
 
 class WaveComponentSpec(RequestModel):
-    significant_height_m: float = bounded(0.0, 20.0, description="Significant wave height, m.")
-    peak_period_s: float = bounded(1.0, 30.0, description="Peak period, s.")
-    direction_deg: float = bounded(-360.0, 360.0, default=0.0, description=(
+    significant_height_m: quantity("m", ge=0.0, le=20.0) = Field(description=(
+        "Significant wave height, m."))
+    peak_period_s: quantity("s", ge=1.0, le=30.0) = Field(description="Peak period, s.")
+    direction_deg: quantity("deg", ge=-360.0, le=360.0) = Field(0.0, description=(
         "Where the waves come from, degrees true (equal to heading_deg: head seas)."))
     spectrum: Literal["jonswap", "pierson_moskowitz"] = "jonswap"
-    gamma: float = bounded(1.0, 10.0, default=3.3, description="JONSWAP peak enhancement.")
+    gamma: quantity("-", ge=1.0, le=10.0) = Field(3.3, description="JONSWAP peak enhancement.")
 
 
 class WavesSpec(RequestModel):
     """One sea (the fields of a component) or several (``components``: swell + wind sea)."""
 
-    significant_height_m: float | None = bounded(0.0, 20.0, default=None,
-                                                 description="Significant wave height, m.")
-    peak_period_s: float | None = bounded(1.0, 30.0, default=None, description="Peak period, s.")
-    direction_deg: float = bounded(-360.0, 360.0, default=0.0, description=(
+    significant_height_m: quantity("m", ge=0.0, le=20.0) | None = Field(None, description=(
+        "Significant wave height, m."))
+    peak_period_s: quantity("s", ge=1.0, le=30.0) | None = Field(None, description=(
+        "Peak period, s."))
+    direction_deg: quantity("deg", ge=-360.0, le=360.0) = Field(0.0, description=(
         "Where the waves come from, degrees true (equal to heading_deg: head seas)."))
     spectrum: Literal["jonswap", "pierson_moskowitz"] = "jonswap"
-    gamma: float = bounded(1.0, 10.0, default=3.3, description="JONSWAP peak enhancement.")
+    gamma: quantity("-", ge=1.0, le=10.0) = Field(3.3, description="JONSWAP peak enhancement.")
     components: list[WaveComponentSpec] | None = Field(None, min_length=1, max_length=4)
 
     @model_validator(mode="after")
@@ -138,18 +132,19 @@ class WavesSpec(RequestModel):
 class HeelSpec(RequestModel):
     """What heels the ship; the angles of the parts given add up (to one side)."""
 
-    angle_deg: float | None = bounded(0.0, 30.0, default=None, description="A given heel, deg.")
-    turn_radius_m: float | None = bounded(10.0, 1e5, default=None, description=(
+    angle_deg: quantity("deg", ge=0.0, le=30.0) | None = Field(None, description=(
+        "A given heel, deg."))
+    turn_radius_m: quantity("m", ge=10.0, le=1e5) | None = Field(None, description=(
         "Radius of a steady turn, m."))
-    rate_of_turn_deg_min: float | None = bounded(0.01, 600.0, default=None,
-                                                 description="Rate of turn, deg/min.")
-    wind_speed_m_s: float | None = bounded(0.0, 80.0, default=None, description=(
+    rate_of_turn_deg_min: quantity("deg/min", ge=0.01, le=600.0) | None = Field(None, description=(
+        "Rate of turn, deg/min."))
+    wind_speed_m_s: quantity("m/s", ge=0.0, le=80.0) | None = Field(None, description=(
         "True wind speed, m/s."))
-    wind_direction_deg: float | None = bounded(-360.0, 360.0, default=None, description=(
+    wind_direction_deg: quantity("deg", ge=-360.0, le=360.0) | None = Field(None, description=(
         "Where the wind comes from, degrees true (default: abeam)."))
-    lateral_area_m2: float | None = bounded(0.0, 1e5, default=None, description=(
+    lateral_area_m2: quantity("m^2", ge=0.0, le=1e5) | None = Field(None, description=(
         "Lateral windage area, m^2."))
-    wind_lever_m: float | None = bounded(0.0, 200.0, default=None, description=(
+    wind_lever_m: quantity("m", ge=0.0, le=200.0) | None = Field(None, description=(
         "Height of the windage centroid above half draft, m."))
 
     @model_validator(mode="after")
@@ -168,19 +163,17 @@ class PolicySpec(RequestModel):
 
     preset: str | None = Field(None, max_length=64, description="One of: " + ", ".join(
         POLICY_PRESETS) + ".")
-    net_ukc_m: float | None = bounded(0.0, 20.0, default=None, description=(
+    net_ukc_m: quantity("m", ge=0.0, le=20.0) | None = Field(None, description=(
         "Required net UKC, m."))
-    net_ukc_percent_of_draft: float | None = bounded(0.0, 100.0, default=None, description=(
+    net_ukc_percent_of_draft: quantity("%", ge=0.0, le=100.0) | None = Field(None, description=(
         "Required net UKC, % of the static draft."))
     rule: Literal["max", "min"] = Field("max", description="With both: the larger or smaller.")
-    gross_ukc_ratio: float | None = bounded(1.0, 3.0, default=None, description=(
+    gross_ukc_ratio: quantity("-", ge=1.0, le=3.0) | None = Field(None, description=(
         "Least depth over static draft, h/T."))
-    wave_exceedance_probability: float | None = bounded(1e-9, 0.5, default=None,
-                                                        description="The wave allowance "
-                                                        "exceeded with this probability in "
-                                                        "the exposure (absent: most probable "
-                                                        "maximum).")
-    exposure_s: float | None = bounded(1.0, 7 * 86400.0, default=None, description=(
+    wave_exceedance_probability: quantity("-", ge=1e-9, le=0.5) | None = Field(None, description=(
+        "The wave allowance exceeded with this probability in the exposure (absent: most probable"
+        " maximum)."))
+    exposure_s: quantity("s", ge=1.0, le=7 * 86400.0) | None = Field(None, description=(
         "Time in the waves the exceedance refers to, s (default 1800)."))
 
     @model_validator(mode="after")
@@ -278,7 +271,7 @@ class UkcCheckRequest(RequestModel):
     heel: HeelSpec | None = None
     other: ShipSpec | None = Field(None, description="A passing ship: the squat term becomes "
                                    "the encounter's peak at each keel point.")
-    separation_m: float | None = bounded(1.0, 10_000.0, default=None, description=(
+    separation_m: quantity("m", ge=1.0, le=10_000.0) | None = Field(None, description=(
         "Distance between the centrelines of the passing ships, m."))
     kind: Literal["head_on", "overtaking"] = "head_on"
     allowances_m: dict[Annotated[str, Field(pattern=r"^[a-z][a-z0-9_]{0,39}$")],
