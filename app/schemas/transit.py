@@ -5,7 +5,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Literal
 
-from pydantic import AwareDatetime, Field, model_validator
+from pydantic import AwareDatetime, Field, field_validator, model_validator
 
 from app.schemas.base import RequestModel, ResponseModel
 from app.schemas.ukc import (
@@ -15,8 +15,8 @@ from app.schemas.ukc import (
     PolicySpec,
     UkcShipSpec,
     WavesSpec,
-    bounded,
 )
+from app.schemas.units import MAX_DEPTH_M, MIN_DEPTH_M, quantity
 from app.schemas.water import ChannelSpec, OpenChannel
 
 Moment = Annotated[AwareDatetime, Field(strict=False)]
@@ -24,24 +24,114 @@ Moment = Annotated[AwareDatetime, Field(strict=False)]
 
 MAX_ROUTE_POINTS = 2000
 MAX_SERIES = 100_000
+MAX_PROFILE_SAMPLES = 5000
+"""Most samples of one leg's depth profile."""
+
+
+class DepthSample(RequestModel):
+    """One sample of a leg's depth profile."""
+
+    chainage_m: quantity("m", ge=0.0, le=2e7) = Field(description=(
+        "Distance along the route (from its first point), m: inside the leg, after the leg's own "
+        "point and before the next one."))
+    charted_depth_m: quantity("m", ge=MIN_DEPTH_M, le=MAX_DEPTH_M) = Field(description=(
+        "Controlling charted depth at this chainage, m below chart datum."))
+
+
+def parse_depth_profile_csv(text: str) -> list[DepthSample]:
+    """A depth profile given as CSV text: ``chainage_m,charted_depth_m`` lines (an optional
+    header line of those names; blank lines skipped).
+
+    Raises
+    ------
+    ValueError
+        Naming the line and the reason (not two numbers, a depth out of range).
+    """
+    import csv
+    import io
+    import math
+
+    samples = []
+    for number, row in enumerate(csv.reader(io.StringIO(text)), start=1):
+        cells = [c.strip() for c in row]
+        if not any(cells):
+            continue
+        if number == 1 and [c.lower() for c in cells] == ["chainage_m", "charted_depth_m"]:
+            continue
+        if len(cells) != 2:
+            raise ValueError(f"line {number}: expected chainage_m,charted_depth_m (got "
+                             f"{len(cells)} values)")
+        try:
+            chainage, depth = (float(c) for c in cells)
+        except ValueError:
+            raise ValueError(f"line {number}: {','.join(cells)[:60]!r} is not two numbers"
+                             ) from None
+        low, high = MIN_DEPTH_M, MAX_DEPTH_M
+        if not (math.isfinite(chainage) and 0.0 <= chainage <= 2e7):
+            raise ValueError(f"line {number}: chainage_m must be 0 to 2e7 m (got {chainage:g})")
+        if not (math.isfinite(depth) and low <= depth <= high):
+            raise ValueError(f"line {number}: charted_depth_m must be {low:g} to {high:g} m "
+                             f"(got {depth:g})")
+        samples.append(DepthSample(chainage_m=chainage, charted_depth_m=depth))
+        if len(samples) > MAX_PROFILE_SAMPLES:
+            raise ValueError(f"at most {MAX_PROFILE_SAMPLES} samples per leg")
+    if not samples:
+        raise ValueError("the CSV holds no chainage_m,charted_depth_m line")
+    return samples
+
+
+ProfileSamples = Annotated[list[DepthSample], Field(min_length=1,
+                                                    max_length=MAX_PROFILE_SAMPLES)]
+ProfileCsv = Annotated[str, Field(min_length=1, max_length=MAX_PROFILE_SAMPLES * 40)]
 
 
 class RoutePointSpec(RequestModel):
     """A route point (``chainage_m``, or ``lat_deg`` + ``lon_deg``) and the leg from it."""
 
     name: str | None = Field(None, max_length=200)
-    chainage_m: float | None = bounded(0.0, 2e7, default=None, description=(
+    chainage_m: quantity("m", ge=0.0, le=2e7) | None = Field(None, description=(
         "Distance along the route, m."))
-    lat_deg: float | None = bounded(-90.0, 90.0, default=None, description="Latitude, deg N.")
-    lon_deg: float | None = bounded(-180.0, 180.0, default=None, description="Longitude, deg E.")
-    charted_depth_m: float = bounded(0.1, 1000.0, description=(
+    lat_deg: quantity("deg", ge=-90.0, le=90.0) | None = Field(None, description="Latitude, deg N.")
+    lon_deg: quantity("deg", ge=-180.0, le=180.0) | None = Field(None, description=(
+        "Longitude, deg E."))
+    charted_depth_m: quantity("m", ge=MIN_DEPTH_M, le=MAX_DEPTH_M) = Field(description=(
         "Controlling charted depth here, m below chart datum."))
     channel: ChannelSpec = Field(default_factory=OpenChannel)
-    speed_kn: float | None = bounded(0.0, 40.0, low_open=True, default=None, description=(
+    speed_kn: quantity("kn", gt=0.0, le=40.0) | None = Field(None, description=(
         "Speed on the leg from here (default: ship.speed_kn), kn."))
-    heading_deg: float | None = bounded(-360.0, 360.0, default=None, description=(
+    heading_deg: quantity("deg", ge=-360.0, le=360.0) | None = Field(None, description=(
         "Course on the leg from here, deg true (default: from the waypoints; 0 by chainage)."))
     waves: WavesSpec | None = Field(None, description="The sea here (default: the transit's).")
+    depth_profile: ProfileSamples | ProfileCsv | None = Field(
+        None, description=(
+            "Charted depths along the leg from here, beside charted_depth_m (the depth at this "
+            "point): a list of {chainage_m, charted_depth_m}, or CSV text of "
+            "`chainage_m,charted_depth_m` lines; chainages increasing, after this point's and "
+            "before the next one's. The leg is evaluated at every sample (route.depth_between "
+            "says how the depth runs between them)."))
+
+    @field_validator("depth_profile", mode="before")
+    @classmethod
+    def _profile_csv(cls, value):
+        if isinstance(value, str):
+            if len(value) > MAX_PROFILE_SAMPLES * 40:
+                raise ValueError(f"a CSV profile of at most {MAX_PROFILE_SAMPLES * 40} "
+                                 "characters")
+            return parse_depth_profile_csv(value)
+        return value
+
+    @field_validator("depth_profile")
+    @classmethod
+    def _profile(cls, value):
+        if value is None:
+            return None
+        samples = value
+        for k in range(1, len(samples)):
+            if not samples[k].chainage_m > samples[k - 1].chainage_m:
+                raise ValueError(f"sample {k}: chainages must increase along the profile "
+                                 f"({samples[k].chainage_m:g} m after "
+                                 f"{samples[k - 1].chainage_m:g} m)")
+        return samples
 
     @model_validator(mode="after")
     def _where(self):
@@ -56,24 +146,34 @@ class RoutePointSpec(RequestModel):
 
 class RouteSpec(RequestModel):
     points: list[RoutePointSpec] = Field(min_length=2, max_length=MAX_ROUTE_POINTS)
+    depth_between: Literal["least", "linear"] = Field("least", description=(
+        "How the charted depth runs between the samples of a leg's depth_profile (the leg's "
+        "point and the next route point bounding it): least (default, conservative) -- each "
+        "segment between two samples is as shallow as its shallower end, so each sample is "
+        "evaluated at the least depth of the segments beside it; linear -- linear between "
+        "samples, each sample evaluated at its own depth."))
 
     @model_validator(mode="after")
     def _one_kind(self):
         kinds = {p.chainage_m is not None for p in self.points}
         if len(kinds) > 1:
             raise ValueError("give every point by chainage_m or every point by lat_deg/lon_deg")
+        if self.points[-1].depth_profile is not None:
+            raise ValueError(f"points[{len(self.points) - 1}].depth_profile: the last route "
+                             "point starts no leg")
         return self
 
 
 class LevelSample(RequestModel):
     time: Moment = Field(description="ISO 8601 with a zone, e.g. 2026-12-26T06:00Z.")
-    water_level_m: float = bounded(-20.0, 20.0, description="Level above chart datum, m.")
+    water_level_m: quantity("m", ge=-20.0, le=20.0) = Field(description=(
+        "Level above chart datum, m."))
 
 
 class ConstituentSpec(RequestModel):
     name: str = Field(max_length=8, description="Standard name: M2, S2, N2, K1, O1, ...")
-    amplitude_m: float = bounded(0.0, 10.0, description="Amplitude, m.")
-    phase_deg: float = bounded(-360.0, 360.0, description="Greenwich phase lag, deg.")
+    amplitude_m: quantity("m", ge=0.0, le=10.0) = Field(description="Amplitude, m.")
+    phase_deg: quantity("deg", ge=-360.0, le=360.0) = Field(description="Greenwich phase lag, deg.")
 
 
 class WaterLevelSpec(RequestModel):
@@ -81,11 +181,11 @@ class WaterLevelSpec(RequestModel):
 
     series: list[LevelSample] | None = Field(None, min_length=2, max_length=MAX_SERIES)
     constituents: list[ConstituentSpec] | None = Field(None, min_length=1, max_length=68)
-    mean_level_m: float = bounded(-20.0, 20.0, default=0.0, description=(
+    mean_level_m: quantity("m", ge=-20.0, le=20.0) = Field(0.0, description=(
         "Z0 above chart datum, m (constituents)."))
-    latitude_deg: float | None = bounded(-90.0, 90.0, default=None, description=(
+    latitude_deg: quantity("deg", ge=-90.0, le=90.0) | None = Field(None, description=(
         "Station latitude (constituents; default: the route's first waypoint)."))
-    residual_m: float = bounded(-10.0, 10.0, default=0.0, description=(
+    residual_m: quantity("m", ge=-10.0, le=10.0) = Field(0.0, description=(
         "Surge or offset added to every level, m."))
 
     @model_validator(mode="after")
@@ -98,7 +198,7 @@ class WaterLevelSpec(RequestModel):
 class WindowSpec(RequestModel):
     from_: Moment = Field(alias="from", description="First departure (ISO 8601, zone).")
     to: Moment = Field(description="Last departure.")
-    step_s: float = bounded(60.0, 86400.0, default=600.0, description="Between departures, s.")
+    step_s: quantity("s", ge=60.0, le=86400.0) = Field(600.0, description="Between departures, s.")
 
     model_config = {**RequestModel.model_config, "populate_by_name": True}
 
@@ -161,7 +261,9 @@ TRANSIT_EXAMPLE_CHANNELS = {
              "draft_uncertainty_m": 0.05},
     "route": {"points": [
         {"chainage_m": 0.0, "charted_depth_m": 14.0,
-         "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 8.0}},
+         "channel": {"kind": "dredged", "width_m": 300.0, "outer_depth_m": 8.0},
+         "depth_profile": [{"chainage_m": 2500.0, "charted_depth_m": 13.6},
+                           {"chainage_m": 4500.0, "charted_depth_m": 13.8}]},
         {"chainage_m": 6000.0, "charted_depth_m": 13.5,
          "channel": {"kind": "canal", "width_m": 500.0}},
         {"chainage_m": 9000.0, "charted_depth_m": 14.0}]},
@@ -193,9 +295,9 @@ class TransitRequest(RequestModel):
     ship: UkcShipSpec
     route: RouteSpec
     water_level: WaterLevelSpec
-    density_kg_m3: float = bounded(990.0, 1040.0, default=1025.0, description=(
+    density_kg_m3: quantity("kg/m^3", ge=990.0, le=1040.0) = Field(1025.0, description=(
         "Water density along the route, kg/m^3."))
-    nautical_bottom_offset_m: float = bounded(0.0, 10.0, default=0.0, description=(
+    nautical_bottom_offset_m: quantity("m", ge=0.0, le=10.0) = Field(0.0, description=(
         "Nautical bottom below the charted bottom, m."))
     waves: WavesSpec | None = None
     heel: HeelSpec | None = None
@@ -263,3 +365,25 @@ class TransitResponse(ResponseModel):
     window: WindowOut | None = None
     warnings: list[str]
     timings: dict[str, float]
+
+
+class TransitJobOut(ResponseModel):
+    """A transit queued as a job (``POST /v1/transits`` answered 202), as ``GET
+    /v1/jobs/{id}`` shows it; its answer is at ``result_ref`` (``/v1/transits/{id}``) once
+    ``status`` is ``done``."""
+
+    id: str = Field(description="The job's id, which the stored transit keeps.")
+    kind: Literal["transit"]
+    status: Literal["queued", "running", "done", "failed", "cancelled"]
+    progress: float = Field(ge=0.0, le=1.0, description="Fraction of the route points checked.")
+    message: str | None
+    error: str | None
+    attempts: int
+    max_attempts: int
+    result_ref: str | None
+    created_at: str | None
+    started_at: str | None
+    finished_at: str | None
+    heartbeat_at: str | None
+    cancel_requested: bool
+    cached: bool = Field(description="An identical transit's job, queued before.")

@@ -9,6 +9,7 @@ from app.db import repository
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
 from app.schemas.water import WaterSpec
 from app.services.canonical import canonical_hull, request_hash, rounded
+from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
 from app.services.ships import NotFound, resolve_stored_ships
 from app.services.squat import build_water
@@ -99,7 +100,7 @@ def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[
                    draft_fwd_m=s.draft_fwd_m, heading_deg=s.heading_deg,
                    draft_density_kg_m3=s.draft_density_kg_m3, gm_m=s.gm_m, kg_m=s.kg_m,
                    bilge_radius_m=s.bilge_radius_m, roll_radius_m=s.roll_radius_m,
-                   pitch_radius_m=s.pitch_radius_m,
+                   pitch_radius_m=s.pitch_radius_m, ship_type=s.ship_type,
                    roll_damping_fraction=s.roll_damping_fraction,
                    draft_uncertainty_m=s.draft_uncertainty_m, track_offset_m=s.track_offset_m,
                    hull_at=hull_refloater(s.hull))
@@ -141,7 +142,9 @@ def compute_check(request: UkcCheckRequest) -> dict:
     Raises
     ------
     SolverError
-        Input the check refuses (field path relative to the request body).
+        Input the check refuses (field path relative to the request body);
+        ``NotFiniteError`` for an answer holding a NaN or an infinity (checked before it is
+        returned or stored, :func:`app.services.finite.ensure_finite`).
     """
     start = time.perf_counter()
     case, defaults = build_case(request)
@@ -188,7 +191,7 @@ def compute_check(request: UkcCheckRequest) -> dict:
         max_speed_kn=answer_speed, max_draft_m=answer_draft, speed_table=table,
         defaults_used=[*defaults, *result.defaults_used], warnings=list(result.warnings),
         timings={k: round(v, 3) for k, v in timings.items()})
-    return answer.model_dump(exclude_none=True)
+    return ensure_finite(answer.model_dump(exclude_none=True))
 
 
 def canonical_check(request: UkcCheckRequest) -> dict:
@@ -202,24 +205,42 @@ def canonical_check(request: UkcCheckRequest) -> dict:
     return {"model": MODEL_VERSION, "problem": "ukc_check", **rounded(data)}
 
 
+def cached_answer(session_factory, request, canonical, fields: tuple[str, ...]):
+    """``(resolved, key, answer)``: the request with its stored ships resolved (``fields``),
+    the hash of its canonical form, and the stored answer to it (``None`` if there is none)."""
+    with session_factory() as session:
+        resolved = resolve_stored_ships(request, session, fields=fields)
+        key = request_hash(canonical(resolved))
+        row = repository.find_ukc_check(session, key)
+        if row is None:
+            return resolved, key, None
+        return resolved, key, {**row.result, "id": row.id, "cached": True,
+                               "ship_name": request.ship.name}
+
+
+def store_answer(session_factory, key: str, kind: str, request, resolved, answer: dict,
+                 api_key_id: str | None = None, job_id: str | None = None,
+                 result_id: str | None = None) -> tuple[dict, bool]:
+    """Store a computed check or transit (once, even when two requests race): the answer as
+    served (``id``, ``cached``) and whether this call stored it."""
+    with session_factory() as session:
+        row, created = repository.store_ukc_check(
+            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
+            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id,
+            job_id=job_id, id=result_id)
+        return {**row.result, "id": row.id, "cached": not created}, created
+
+
 def through_cache(session_factory, request, kind: str, canonical, compute,
                   fields: tuple[str, ...], api_key_id: str | None = None) -> tuple[dict, bool]:
     """The answer to a check (``kind`` ``point``) or transit request and whether it was newly
     computed: stored ships resolved (``fields``), the canonical form's hash looked up, else
     ``compute`` run and the answer stored (once, even when two requests race)."""
-    with session_factory() as session:
-        resolved = resolve_stored_ships(request, session, fields=fields)
-        key = request_hash(canonical(resolved))
-        row = repository.find_ukc_check(session, key)
-        if row is not None:
-            return {**row.result, "id": row.id, "cached": True,
-                    "ship_name": request.ship.name}, False
-    answer = compute(resolved)
-    with session_factory() as session:
-        row, created = repository.store_ukc_check(
-            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
-            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
-        return {**row.result, "id": row.id, "cached": not created}, created
+    resolved, key, answer = cached_answer(session_factory, request, canonical, fields)
+    if answer is not None:
+        return answer, False
+    return store_answer(session_factory, key, kind, request, resolved, compute(resolved),
+                        api_key_id=api_key_id)
 
 
 def check_through_cache(session_factory, request: UkcCheckRequest,

@@ -112,6 +112,50 @@ def route_from_waypoints(lat_deg, lon_deg) -> tuple[np.ndarray, np.ndarray]:
     return chainage, course
 
 
+DEPTH_BETWEEN = ("least", "linear")
+
+
+def profile_depths(start_depth_m: float, depths_m, next_depth_m: float,
+                   between: str = "least") -> np.ndarray:
+    """The depths a leg with a depth profile is evaluated at: its own point's, then each
+    sample's.
+
+    Parameters
+    ----------
+    start_depth_m : float
+        Charted depth at the leg's own point, m.
+    depths_m : array_like
+        Charted depths of the profile's samples, in chainage order, m.
+    next_depth_m : float
+        Charted depth at the next route point (where the leg ends), m.
+    between : {"least", "linear"}
+        How the depth runs between two consecutive samples (the leg's point, the samples,
+        the next route point).  ``"linear"``: linearly, as between soundings; the net UKC
+        then varies between its values at the two ends (it is monotone in the depth, and the
+        water level hardly moves while the ship sails one segment), so each sample is taken
+        at its own depth.  ``"least"`` (conservative): the bottom between two samples is not
+        known, and a shoal may lie anywhere between them, so each segment is taken as
+        shallow as its shallower end; a sample (and the leg's own point) is then evaluated
+        at the least depth of the segments beside it -- ``min(d[k-1], d[k], d[k+1])``, the
+        leg's point with the segment after it only (the one before it belongs to the
+        previous leg).
+
+    Returns
+    -------
+    ndarray
+        ``1 + len(depths_m)`` depths, m: the leg's point's, then each sample's.
+    """
+    if between not in DEPTH_BETWEEN:
+        raise InputError("route.depth_between", f"must be one of {', '.join(DEPTH_BETWEEN)} "
+                         f"(got {between!r})")
+    d = np.concatenate([[float(start_depth_m)], np.asarray(depths_m, dtype=float),
+                        [float(next_depth_m)]])
+    if between == "linear":
+        return d[:-1].copy()
+    left = np.concatenate([[d[0]], d[:-2]])  # the leg's point has no left segment here
+    return np.minimum(np.minimum(left, d[:-1]), d[1:])
+
+
 @dataclass(frozen=True)
 class PointAnswer:
     """One route point at one departure."""
@@ -228,8 +272,8 @@ def _lagrange(nodes: np.ndarray, values: np.ndarray, x: np.ndarray) -> np.ndarra
     return out
 
 
-def _models(transit: Transit, departures_s: np.ndarray) -> tuple[list[_PointModel], np.ndarray,
-                                                                   np.ndarray]:
+def _models(transit: Transit, departures_s: np.ndarray, progress=None
+            ) -> tuple[list[_PointModel], np.ndarray, np.ndarray]:
     offsets = transit.arrival_offsets_s
     times = departures_s[:, None] + offsets[None, :]
     level = transit.water_level
@@ -242,7 +286,11 @@ def _models(transit: Transit, departures_s: np.ndarray) -> tuple[list[_PointMode
         i = int(dry[0][1])
         raise InputError(f"route.points[{i}].charted_depth_m", "the water level falls below "
                          "the bottom there (no water at all): check the datum of the levels")
-    models = [_PointModel(transit, j, depths[:, j]) for j in range(len(transit.points))]
+    models = []
+    for j in range(len(transit.points)):
+        models.append(_PointModel(transit, j, depths[:, j]))
+        if progress is not None:
+            progress(j + 1, len(transit.points))
     return models, times, levels
 
 
@@ -317,27 +365,42 @@ def _departure(transit: Transit, models, departure_s: float, times, levels, nets
                            tuple(dict.fromkeys(warnings)))
 
 
-def evaluate_departure(transit: Transit, departure_s: float) -> DepartureAnswer:
-    """The UKC at every route point for one departure time (POSIX s)."""
+def evaluate_departure(transit: Transit, departure_s: float, progress=None) -> DepartureAnswer:
+    """The UKC at every route point for one departure time (POSIX s).
+
+    ``progress``, if given, is called as ``progress(done, total)`` after each route point's
+    checks (it may raise to stop the evaluation).
+    """
     t0 = finite_number(departure_s, "departure")
-    models, times, levels = _models(transit, np.array([t0]))
+    models, times, levels = _models(transit, np.array([t0]), progress)
     margins, nets, depths = _margins(transit, models, levels)
     return _departure(transit, models, t0, times[0], levels[0], nets[0], margins[0], depths[0])
 
 
-def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float) -> WindowAnswer:
-    """Departures from ``start_s`` to ``end_s`` every ``step_s``: which pass, the open
-    intervals (from the first to the last passing departure of each run), the latest safe
-    departure, and the departure with the largest margin in detail."""
+def window_departures(start_s: float, end_s: float, step_s: float) -> int:
+    """How many departures a window from ``start_s`` to ``end_s`` every ``step_s`` holds (both
+    ends when the span is a whole number of steps)."""
     step = positive(step_s, "window.step_s")
     if not end_s >= start_s:
         raise InputError("window.to", "must not be before window.from")
-    n = int(math.floor((end_s - start_s) / step + 1e-9)) + 1
+    return int(math.floor((end_s - start_s) / step + 1e-9)) + 1
+
+
+def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float,
+                 progress=None) -> WindowAnswer:
+    """Departures from ``start_s`` to ``end_s`` every ``step_s``: which pass, the open
+    intervals (from the first to the last passing departure of each run), the latest safe
+    departure, and the departure with the largest margin in detail.
+
+    ``progress``, if given, is called as ``progress(done, total)`` after each route point's
+    checks (it may raise to stop the evaluation)."""
+    n = window_departures(start_s, end_s, step_s)
+    step = float(step_s)
     if n * len(transit.points) > MAX_EVALUATIONS:
         raise InputError("window.step_s", f"{n} departures x {len(transit.points)} points is "
                          f"more than {MAX_EVALUATIONS:,} evaluations: take a longer step")
     departures = start_s + step * np.arange(n)
-    models, times, levels = _models(transit, departures)
+    models, times, levels = _models(transit, departures, progress)
     margins, nets, depths = _margins(transit, models, levels)
     overall = margins.min(axis=1)
     passes = overall >= 0.0
@@ -363,5 +426,6 @@ def tidal_window(transit: Transit, start_s: float, end_s: float, step_s: float) 
         best=detail, warnings=detail.warnings)
 
 
-__all__ = ["DepartureAnswer", "PointAnswer", "RoutePoint", "Transit", "WindowAnswer",
-           "evaluate_departure", "route_from_waypoints", "tidal_window"]
+__all__ = ["DEPTH_BETWEEN", "DepartureAnswer", "PointAnswer", "RoutePoint", "Transit",
+           "WindowAnswer", "profile_depths",
+           "evaluate_departure", "route_from_waypoints", "tidal_window", "window_departures"]
