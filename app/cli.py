@@ -417,6 +417,66 @@ def db_current():
     _echo_revision()
 
 
+keys_cli = typer.Typer(no_args_is_help=True,
+                       help="API keys stored in the configured database (as POST /v1/keys).")
+cli.add_typer(keys_cli, name="keys")
+
+
+def _keys_operation(operation):
+    """Run ``operation(session)`` on the configured database (``ukc db upgrade`` first),
+    committing; a refused argument exits 2, a database that cannot serve 1."""
+    from sqlalchemy.exc import SQLAlchemyError
+
+    from app.db.engine import make_engine, session_scope
+
+    engine = _run_migration(make_engine)
+    try:
+        with session_scope(engine) as session:
+            return operation(session)
+    except ValueError as exc:
+        fail(str(exc))
+    except SQLAlchemyError as exc:
+        typer.echo(f"error: database: {str(exc).splitlines()[0]} (run `ukc db upgrade` "
+                   "first?)", err=True)
+        raise typer.Exit(1) from None
+    finally:
+        engine.dispose()
+
+
+@keys_cli.command("create")
+def keys_create(
+    name: Annotated[str, typer.Argument(help="What the key is for.")],
+    scope: Annotated[str, typer.Option(help="read, compute or admin.")] = "read",
+    tenant: Annotated[str | None, typer.Option(help="Tenant (organisation) of the key; "
+                                                    "default UKC_DEFAULT_TENANT.")] = None,
+):
+    """Create an API key and print it (shown once: only its hash is stored)."""
+    from app.core.config import get_settings
+    from app.db import repository
+
+    def create(session):
+        row, plaintext = repository.create_api_key(
+            session, name, scope, tenant=tenant or get_settings().default_tenant)
+        return row.id, row.scope, row.tenant, plaintext
+
+    key_id, key_scope, key_tenant, plaintext = _keys_operation(create)
+    typer.echo(plaintext)
+    typer.echo(f"id {key_id}, scope {key_scope}, tenant {key_tenant}", err=True)
+
+
+@keys_cli.command("list")
+def keys_list():
+    """The stored keys (id, prefix, scope, tenant, name; revoked ones marked)."""
+    from app.db import repository
+
+    rows = _keys_operation(lambda session: [
+        (r.id, r.prefix, r.scope, r.tenant, r.name, r.revoked_at is not None)
+        for r in repository.list_api_keys(session)])
+    for key_id, prefix, key_scope, key_tenant, key_name, revoked in rows:
+        typer.echo(f"{key_id}  {prefix}...  {key_scope:<7}  {key_tenant}  {key_name}"
+                   + ("  (revoked)" if revoked else ""))
+
+
 BATCH_FINAL_STATUSES = ("done", "failed", "cancelled")
 BATCH_HTTP_TIMEOUT_S = 60.0
 

@@ -40,7 +40,7 @@ from app.db.migrate import (
 from app.models import ApiKey, Base, Encounter, Job, Ship
 
 TABLES = {"api_keys", "encounters", "jobs", "ships", "ukc_checks", "workers",
-          "readiness_probe"}
+          "readiness_probe", "encounter_owners", "ukc_check_owners"}
 BASE_TIME = datetime(2024, 3, 1, tzinfo=UTC)
 
 
@@ -89,10 +89,14 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert current_revision(database_url) is None
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == head_revision() == "0005"
-    assert {"result", "request_hash", "enqueued_at"} <= {
+    assert current_revision(database_url) == head_revision() == "0006_tenancy"
+    assert {"result", "request_hash", "enqueued_at", "tenant", "cases"} <= {
         c["name"] for c in _columns(database_url, "jobs")}
 
+    downgrade_database(database_url, "0005")
+    assert not {"tenant", "cases"} & {c["name"] for c in _columns(database_url, "jobs")}
+    assert "tenant" not in {c["name"] for c in _columns(database_url, "api_keys")}
+    assert not {"encounter_owners", "ukc_check_owners"} & table_names(database_url)
     downgrade_database(database_url, "0004")
     assert "enqueued_at" not in {c["name"] for c in _columns(database_url, "jobs")}
     assert not {"workers", "readiness_probe"} & table_names(database_url)
@@ -109,7 +113,7 @@ def test_upgrade_downgrade_upgrade(database_url):
 
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == "0005"
+    assert current_revision(database_url) == "0006_tenancy"
 
 
 def _columns(database_url: str, table: str) -> list[dict]:
@@ -133,7 +137,7 @@ def test_migrated_schema_is_the_models_schema(engine):
     assert {"request_hash", "ship_name", "other_name", "created_at", "job_id"} <= indexed
     checks = {c["name"] for c in inspector.get_check_constraints("jobs")}
     assert checks == {"ck_jobs_status", "ck_jobs_progress", "ck_jobs_attempts",
-                      "ck_jobs_max_attempts"}
+                      "ck_jobs_max_attempts", "ck_jobs_cases"}
     foreign = {(f["constrained_columns"][0], f["referred_table"])
                for f in inspector.get_foreign_keys("encounters")}
     assert foreign == {("api_key_id", "api_keys"), ("job_id", "jobs")}

@@ -1,9 +1,15 @@
 """Request dependencies: the database session and API keys with their scopes.
 
-Keys come from ``UKC_API_KEYS`` (``key:scope,key:scope``) and from the database (created and
-revoked by admins through ``/v1/keys``, stored as SHA-256 hashes).  Scopes ``read`` <
-``compute`` < ``admin``.  With no key configured anywhere the service is open (a warning is
-logged at start); as soon as one key exists, every protected route needs one.
+Keys come from ``UKC_API_KEYS`` (``key:scope`` or ``key:scope:tenant``, comma-separated) and
+from the database (created and revoked by admins through ``/v1/keys``, stored as SHA-256
+hashes).  Scopes ``read`` < ``compute`` < ``admin``.  With no key configured anywhere the
+service is open (a warning is logged at start); as soon as one key exists, every protected
+route needs one.
+
+Every key belongs to a tenant (``UKC_DEFAULT_TENANT`` when it names none); what a key stores
+belongs to its tenant, and a key sees only its tenant's stored data except an ``admin`` key,
+which sees every tenant's (``Principal.visible_tenant``).  The open service is one implicit
+tenant, the default one, with admin rights: it behaves as before tenancy.
 """
 
 from __future__ import annotations
@@ -21,29 +27,53 @@ from sqlalchemy.orm import Session
 from app.core.config import Settings, get_settings
 from app.db import repository
 from app.db.engine import session_scope
+from app.models import check_tenant
 
 SCOPE_RANK = {"read": 0, "compute": 1, "admin": 2}
 
 
 @dataclass(frozen=True)
 class Principal:
-    """Who is calling: the scope granted, and the stored key's id (None for env keys)."""
+    """Who is calling: the scope granted, the stored key's id (None for env keys), the key's
+    display prefix, and the tenant the key belongs to."""
 
     scope: str
     key_id: str | None
     prefix: str
+    tenant: str
+
+    @property
+    def visible_tenant(self) -> str | None:
+        """The tenant whose stored data this caller may see: its own, or ``None`` (every
+        tenant's) for an admin."""
+        return None if self.scope == "admin" else self.tenant
 
 
 @lru_cache(maxsize=32)
-def parse_api_keys(text: str) -> dict[str, str]:
-    """``"k1:read,k2:admin"`` -> ``{sha256(k1): "read", ...}`` (unknown scopes refused)."""
-    keys: dict[str, str] = {}
+def parse_api_keys(text: str) -> dict[str, tuple[str, str | None]]:
+    """``"k1:read,k2:admin:acme"`` -> ``{sha256(k1): ("read", None), sha256(k2): ("admin",
+    "acme")}``: each key's scope and tenant (``None``: the default tenant).
+
+    An entry is ``key:scope`` (as before tenancy: a key may itself contain ``:``) or
+    ``key:scope:tenant``; the scope is read, compute or admin, the tenant a name of
+    ``app.models.TENANT_PATTERN``.  Anything else is refused (``ValueError``, the key not shown).
+    """
+    keys: dict[str, tuple[str, str | None]] = {}
     for item in filter(None, (part.strip() for part in text.split(","))):
         key, _, scope = item.rpartition(":")
+        tenant = None
+        if key and scope not in SCOPE_RANK:
+            key, _, scope_tenant = key.rpartition(":")
+            scope, tenant = scope_tenant, item.rpartition(":")[2]
+            try:
+                check_tenant(tenant)
+            except ValueError:
+                scope = ""
         if not key or scope not in SCOPE_RANK:
-            raise ValueError(f"UKC_API_KEYS entry {item[:4]}... must be key:scope with scope "
-                             "read, compute or admin")
-        keys[hashlib.sha256(key.encode()).hexdigest()] = scope
+            raise ValueError(f"UKC_API_KEYS entry {item[:4]}... must be key:scope or "
+                             "key:scope:tenant with scope read, compute or admin and a tenant "
+                             "of letters, digits, '.', '_' or '-'")
+        keys[hashlib.sha256(key.encode()).hexdigest()] = (scope, tenant)
     return keys
 
 
@@ -60,17 +90,19 @@ def get_session(request: Request) -> Iterator[Session]:
 def _authenticate(request: Request, settings: Settings, key: str | None) -> Principal | None:
     env_keys = parse_api_keys(settings.api_keys)
     if not env_keys and not request.app.state.keys_exist():
-        return Principal("admin", None, "open")  # no key anywhere: open (development) mode
+        # no key anywhere: open (development) mode, one implicit tenant
+        return Principal("admin", None, "open", settings.default_tenant)
     if key is not None:
         digest = hashlib.sha256(key.encode()).hexdigest()
-        for known, scope in env_keys.items():
+        for known, (scope, tenant) in env_keys.items():
             if hmac.compare_digest(known, digest):
-                return Principal(scope, None, f"sha256:{digest[:12]}")
+                return Principal(scope, None, f"sha256:{digest[:12]}",
+                                 tenant or settings.default_tenant)
         with session_scope(request.app.state.engine) as session:
             row = repository.find_api_key(session, key)
             if row is not None:
                 repository.touch_api_key(session, row)
-                return Principal(row.scope, row.id, row.prefix)
+                return Principal(row.scope, row.id, row.prefix, row.tenant)
     return None
 
 

@@ -11,6 +11,8 @@ from pathlib import Path
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from app.models.tenant import DEFAULT_TENANT, TENANT_PATTERN
+
 
 class Settings(BaseSettings):
     """Settings of the UKC service."""
@@ -22,8 +24,13 @@ class Settings(BaseSettings):
     data_dir: Path = Field(Path("data"), description="Directory of the embedded database "
                            "and queue.")
     log_level: str = Field("info", description="Log level: debug, info, warning, error.")
-    api_keys: str = Field("", description="Comma-separated `key:scope` list (scopes read, "
-                          "compute, admin). Empty: the service is open (development only).")
+    api_keys: str = Field("", description="Comma-separated `key:scope` or "
+                          "`key:scope:tenant` list (scopes read, compute, admin; without a "
+                          "tenant: the default tenant). Empty: the service is open "
+                          "(development only).")
+    default_tenant: str = Field(DEFAULT_TENANT, pattern=TENANT_PATTERN, description="Tenant "
+                                "of the keys given none, and the one implicit tenant of a "
+                                "service without keys.")
     max_body_bytes: int = Field(2_000_000, description="Largest accepted request body, bytes.")
     database_url: str = Field("", description="SQLAlchemy URL of the database; empty: SQLite "
                               "file `ukc.db` in the data directory.")

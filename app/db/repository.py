@@ -4,6 +4,13 @@ They add and flush (so ids, defaults and constraint violations appear at once) b
 commit: the caller owns the transaction (``app.db.engine.session_scope``).  Listings return
 ``(items, total)``, newest first; ``total`` counts every row matching the filters, not only the
 page.  Bad arguments raise ``ValueError`` naming the argument.
+
+Tenancy (``app.models.tenant``): the functions that read stored ships, encounters, checks and
+jobs take ``tenant``; ``None`` (an admin) means every tenant's, a name only that tenant's (a
+row of another tenant is then ``None``, as if it did not exist).  The solve cache look-ups
+(``find_encounter``, ``find_ukc_check``) are not restricted: the physics is shared, and a
+tenant served from the cache is recorded as an owner of the row (``own_encounter``,
+``own_ukc_check``).
 """
 
 from __future__ import annotations
@@ -16,19 +23,23 @@ from typing import Any, TypeVar
 
 from sqlalchemy import ColumnElement, Select, delete, func, or_, select, text, update
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session, defer
+from sqlalchemy.orm import Session, defer, undefer
 
 from app.models import (
     API_KEY_SCOPES,
+    DEFAULT_TENANT,
     JOB_STATUSES,
     READINESS_PROBE_ID,
     ApiKey,
     Encounter,
+    EncounterOwner,
     Job,
     ReadinessProbe,
     Ship,
     UkcCheck,
+    UkcCheckOwner,
     Worker,
+    check_tenant,
 )
 from app.models.base import KIND_LENGTH, NAME_LENGTH, new_id, require_aware, utc_now
 
@@ -86,23 +97,29 @@ def _insert_once(session: Session, row, find_existing) -> tuple[Any, bool]:
 
 
 def create_ship(session: Session, name: str, spec: dict[str, Any],
-                api_key_id: str | None = None) -> Ship:
-    """Store the ship description ``spec`` under ``name`` (names need not be unique)."""
-    ship = Ship(name=_check_text("name", name, NAME_LENGTH), spec=spec, api_key_id=api_key_id)
+                api_key_id: str | None = None, tenant: str = DEFAULT_TENANT) -> Ship:
+    """Store the ship description ``spec`` of ``tenant`` under ``name`` (names need not be
+    unique)."""
+    ship = Ship(name=_check_text("name", name, NAME_LENGTH), spec=spec, api_key_id=api_key_id,
+                tenant=check_tenant(tenant))
     session.add(ship)
     session.flush()
     return ship
 
 
-def get_ship(session: Session, id: str) -> Ship | None:
-    """The stored ship ``id``, or ``None``."""
-    return session.get(Ship, id)
+def get_ship(session: Session, id: str, tenant: str | None = None) -> Ship | None:
+    """The stored ship ``id`` (of ``tenant`` when given), or ``None``."""
+    ship = session.get(Ship, id)
+    return None if ship is None or (tenant is not None and ship.tenant != tenant) else ship
 
 
-def list_ships(session: Session, limit: int, offset: int,
-               name: str | None = None) -> tuple[list[Ship], int]:
-    """Stored ships, newest first, optionally only those called exactly ``name``."""
+def list_ships(session: Session, limit: int, offset: int, name: str | None = None,
+               tenant: str | None = None) -> tuple[list[Ship], int]:
+    """Stored ships (of ``tenant`` when given), newest first, optionally only those called
+    exactly ``name``."""
     conditions = [] if name is None else [Ship.name == name]
+    if tenant is not None:
+        conditions.append(Ship.tenant == tenant)
     return _page(session, select(Ship), conditions, (Ship.created_at.desc(), Ship.id.desc()),
                  limit, offset)
 
@@ -117,8 +134,10 @@ def find_encounter(session: Session, request_hash: str) -> Encounter | None:
 def store_encounter(session: Session, request_hash: str, request: dict[str, Any],
                     canonical: dict[str, Any], result: dict[str, Any], ship_name: str | None,
                     other_name: str | None, kind: str, api_key_id: str | None = None,
-                    job_id: str | None = None) -> tuple[Encounter, bool]:
-    """Store a computed encounter, unless one with the same ``request_hash`` exists.
+                    job_id: str | None = None,
+                    tenant: str = DEFAULT_TENANT) -> tuple[Encounter, bool]:
+    """Store a computed encounter, unless one with the same ``request_hash`` exists; either
+    way ``tenant`` is recorded as an owner of the stored row (:func:`own_encounter`).
 
     Safe against a race: the row is inserted inside a savepoint, and when the unique index on
     ``request_hash`` refuses it (another session stored the same request first) the savepoint
@@ -143,21 +162,55 @@ def store_encounter(session: Session, request_hash: str, request: dict[str, Any]
         ship_name=_check_optional_text("ship_name", ship_name, NAME_LENGTH),
         other_name=_check_optional_text("other_name", other_name, NAME_LENGTH),
         kind=_check_text("kind", kind, KIND_LENGTH), api_key_id=api_key_id, job_id=job_id)
-    return _insert_once(session, encounter, lambda: find_encounter(session, request_hash))
+    row, created = _insert_once(session, encounter,
+                                lambda: find_encounter(session, request_hash))
+    own_encounter(session, row.id, tenant)
+    return row, created
 
 
-def get_encounter(session: Session, id: str) -> Encounter | None:
-    """The stored encounter ``id`` with its full result, or ``None``."""
-    return session.get(Encounter, id)
+def _own(session: Session, model, key: str, row_id: str, tenant: str) -> bool:
+    """Record ``tenant`` as an owner of ``row_id`` in the owner table ``model`` (race-safe:
+    a pair stored meanwhile by another session is kept); whether this call added it."""
+    check_tenant(tenant)
+    owned = select(model).where(getattr(model, key) == row_id, model.tenant == tenant)
+    if session.scalar(owned) is not None:
+        return False
+    _, created = _insert_once(session, model(**{key: row_id}, tenant=tenant),
+                              lambda: session.scalar(owned))
+    return created
+
+
+def own_encounter(session: Session, encounter_id: str, tenant: str) -> bool:
+    """Record that ``tenant`` asked for the stored encounter ``encounter_id`` (it then appears
+    in that tenant's list); whether the pair is new."""
+    return _own(session, EncounterOwner, "encounter_id", encounter_id, tenant)
+
+
+def _owned_by(model, key: str, column, tenant: str | None) -> list[ColumnElement[bool]]:
+    if tenant is None:
+        return []
+    return [column.in_(select(getattr(model, key)).where(model.tenant == tenant))]
+
+
+def get_encounter(session: Session, id: str, tenant: str | None = None) -> Encounter | None:
+    """The stored encounter ``id`` (owned by ``tenant`` when given) with its full result, or
+    ``None``."""
+    if tenant is None:
+        return session.get(Encounter, id)
+    return session.scalar(select(Encounter).where(
+        Encounter.id == id, *_owned_by(EncounterOwner, "encounter_id", Encounter.id, tenant)))
 
 
 def list_encounters(session: Session, limit: int, offset: int, ship: str | None = None,
-                    since: datetime | None = None,
-                    until: datetime | None = None) -> tuple[list[Encounter], int]:
+                    since: datetime | None = None, until: datetime | None = None,
+                    tenant: str | None = None) -> tuple[list[Encounter], int]:
     """Stored encounters, newest first, without their ``result`` (use ``get_encounter``).
 
     Parameters
     ----------
+    tenant : str, optional
+        Only the encounters this tenant asked for (computed for it, or served to it from the
+        cache); ``None``: every one.
     ship : str, optional
         Only encounters in which a ship of exactly this name took part (either ship).
     since, until : datetime, optional
@@ -166,7 +219,7 @@ def list_encounters(session: Session, limit: int, offset: int, ship: str | None 
     The items' ``result`` is not loaded, and reading it raises
     ``sqlalchemy.exc.InvalidRequestError`` rather than quietly fetching it row by row.
     """
-    conditions: list[ColumnElement[bool]] = []
+    conditions = _owned_by(EncounterOwner, "encounter_id", Encounter.id, tenant)
     if ship is not None:
         conditions.append(or_(Encounter.ship_name == ship, Encounter.other_name == ship))
     if since is not None:
@@ -187,10 +240,11 @@ def find_ukc_check(session: Session, request_hash: str) -> UkcCheck | None:
 
 def store_ukc_check(session: Session, request_hash: str, kind: str, request: dict[str, Any],
                     result: dict[str, Any], verdict: str, ship_name: str | None,
-                    api_key_id: str | None = None,
-                    job_id: str | None = None) -> tuple[UkcCheck, bool]:
+                    api_key_id: str | None = None, job_id: str | None = None,
+                    tenant: str = DEFAULT_TENANT) -> tuple[UkcCheck, bool]:
     """Store a computed check or transit unless one with the same ``request_hash`` exists
-    (race-safe as :func:`store_encounter`); ``(row, created)``."""
+    (race-safe as :func:`store_encounter`), ``tenant`` recorded as an owner of the stored row
+    either way; ``(row, created)``."""
     if not isinstance(request_hash, str) or len(request_hash) != REQUEST_HASH_LENGTH:
         raise ValueError("request_hash must be the 64-character hex SHA-256 of the request")
     row = UkcCheck(request_hash=request_hash, kind=_check_text("kind", kind, KIND_LENGTH),
@@ -198,22 +252,35 @@ def store_ukc_check(session: Session, request_hash: str, kind: str, request: dic
                    verdict=_check_text("verdict", verdict, KIND_LENGTH),
                    ship_name=_check_optional_text("ship_name", ship_name, NAME_LENGTH),
                    api_key_id=api_key_id, job_id=job_id)
-    return _insert_once(session, row, lambda: find_ukc_check(session, request_hash))
+    row, created = _insert_once(session, row, lambda: find_ukc_check(session, request_hash))
+    own_ukc_check(session, row.id, tenant)
+    return row, created
 
 
-def get_ukc_check(session: Session, id: str, kind: str | None = None) -> UkcCheck | None:
-    """The stored check or transit ``id`` (of ``kind`` when given), or ``None``."""
-    row = session.get(UkcCheck, id)
+def own_ukc_check(session: Session, ukc_check_id: str, tenant: str) -> bool:
+    """Record that ``tenant`` asked for the stored check or transit ``ukc_check_id``; whether
+    the pair is new."""
+    return _own(session, UkcCheckOwner, "ukc_check_id", ukc_check_id, tenant)
+
+
+def get_ukc_check(session: Session, id: str, kind: str | None = None,
+                  tenant: str | None = None) -> UkcCheck | None:
+    """The stored check or transit ``id`` (of ``kind``, owned by ``tenant``, when given), or
+    ``None``."""
+    row = session.scalar(select(UkcCheck).where(
+        UkcCheck.id == id, *_owned_by(UkcCheckOwner, "ukc_check_id", UkcCheck.id, tenant)))
     if row is None or (kind is not None and row.kind != kind):
         return None
     return row
 
 
 def list_ukc_checks(session: Session, kind: str, limit: int, offset: int,
-                    ship: str | None = None, verdict: str | None = None
-                    ) -> tuple[list[UkcCheck], int]:
-    """Stored checks (``kind`` ``point``) or transits, newest first, without their result."""
-    conditions: list[ColumnElement[bool]] = [UkcCheck.kind == kind]
+                    ship: str | None = None, verdict: str | None = None,
+                    tenant: str | None = None) -> tuple[list[UkcCheck], int]:
+    """Stored checks (``kind`` ``point``) or transits (those ``tenant`` asked for, when
+    given), newest first, without their result."""
+    conditions = [UkcCheck.kind == kind,
+                  *_owned_by(UkcCheckOwner, "ukc_check_id", UkcCheck.id, tenant)]
     if ship is not None:
         conditions.append(UkcCheck.ship_name == ship)
     if verdict is not None:
@@ -231,8 +298,10 @@ def hash_api_key(plaintext: str) -> str:
     return hashlib.sha256(plaintext.encode("utf-8")).hexdigest()
 
 
-def create_api_key(session: Session, name: str, scope: str) -> tuple[ApiKey, str]:
-    """A new API key ``ukc_<43 random URL-safe characters>`` (256 bits) with ``scope``.
+def create_api_key(session: Session, name: str, scope: str,
+                   tenant: str = DEFAULT_TENANT) -> tuple[ApiKey, str]:
+    """A new API key ``ukc_<43 random URL-safe characters>`` (256 bits) with ``scope``, of
+    ``tenant``.
 
     Returns
     -------
@@ -244,7 +313,8 @@ def create_api_key(session: Session, name: str, scope: str) -> tuple[ApiKey, str
         raise ValueError(f"scope must be one of {', '.join(API_KEY_SCOPES)} (got {scope!r})")
     plaintext = API_KEY_MARKER + secrets.token_urlsafe(API_KEY_TOKEN_BYTES)
     key = ApiKey(name=_check_text("name", name, NAME_LENGTH), scope=scope,
-                 prefix=plaintext[:8], key_hash=hash_api_key(plaintext))
+                 tenant=check_tenant(tenant), prefix=plaintext[:8],
+                 key_hash=hash_api_key(plaintext))
     session.add(key)
     session.flush()
     return key, plaintext
@@ -280,41 +350,110 @@ def touch_api_key(session: Session, key: ApiKey) -> None:
 
 def create_job(session: Session, kind: str, payload: dict[str, Any],
                api_key_id: str | None = None, max_attempts: int = 3,
-               request_hash: str | None = None, result_ref: str | None = None) -> Job:
-    """Queue a job of ``kind`` with ``payload`` (status ``queued``, no attempt made yet,
-    ``enqueued_at`` now: the caller puts it on the queue next); ``request_hash`` is the
-    canonical hash of what it computes, if it is cacheable; ``result_ref`` where its result
-    will be read, ``{id}`` standing for the job's id (``"/v1/batches/{id}"``)."""
+               request_hash: str | None = None, result_ref: str | None = None,
+               tenant: str = DEFAULT_TENANT, cases: int = 0) -> Job:
+    """Queue a job of ``kind`` with ``payload`` for ``tenant`` (status ``queued``, no attempt
+    made yet, ``enqueued_at`` now: the caller puts it on the queue next); ``request_hash`` is
+    the canonical hash of what it computes, if it is cacheable; ``result_ref`` where its result
+    will be read, ``{id}`` standing for the job's id (``"/v1/batches/{id}"``); ``cases`` how
+    many cases it computes (what :func:`tenant_load` counts)."""
     if max_attempts < 1:
         raise ValueError(f"max_attempts must be at least 1 (got {max_attempts})")
+    if cases < 0:
+        raise ValueError(f"cases must not be negative (got {cases})")
     job_id = new_id()
     job = Job(id=job_id, kind=_check_text("kind", kind, KIND_LENGTH), payload=payload,
               result_ref=None if result_ref is None else result_ref.format(id=job_id),
               api_key_id=api_key_id, max_attempts=max_attempts, status="queued", attempts=0,
               progress=0.0, cancel_requested=False, request_hash=request_hash,
-              enqueued_at=utc_now())
+              enqueued_at=utc_now(), tenant=check_tenant(tenant), cases=cases)
     session.add(job)
     session.flush()
     return job
 
 
-def find_live_job(session: Session, kind: str, request_hash: str) -> Job | None:
-    """The newest job of ``kind`` computing ``request_hash`` that is queued, running or done."""
+def find_live_job(session: Session, kind: str, request_hash: str, tenant: str | None = None,
+                  statuses: Sequence[str] = ("queued", "running", "done")) -> Job | None:
+    """The newest job of ``kind`` (of ``tenant`` when given) computing ``request_hash`` that is
+    in one of ``statuses`` (default: queued, running or done)."""
+    conditions = [] if tenant is None else [Job.tenant == tenant]
     return session.execute(
         select(Job).where(Job.kind == kind, Job.request_hash == request_hash,
-                          Job.status.in_(("queued", "running", "done")))
+                          Job.status.in_(tuple(statuses)), *conditions)
         .order_by(Job.created_at.desc()).limit(1)).scalar_one_or_none()
 
 
-def get_job(session: Session, id: str) -> Job | None:
-    """The job ``id``, or ``None``."""
-    return session.get(Job, id)
+def copy_done_job(session: Session, source: Job, tenant: str, api_key_id: str | None = None,
+                  result_ref: str | None = None) -> Job:
+    """A job of ``tenant``, already ``done``, holding the result of the done job ``source``
+    (another tenant's identical computation: the answer is shared, the job is not);
+    ``result_ref`` as in :func:`create_job`."""
+    if source.status != "done":
+        raise ValueError(f"source must be a done job (got {source.status!r})")
+    job_id, now = new_id(), utc_now()
+    job = Job(id=job_id, kind=source.kind, payload=source.payload, result=source.result,
+              result_ref=None if result_ref is None else result_ref.format(id=job_id),
+              api_key_id=api_key_id, max_attempts=source.max_attempts, status="done",
+              attempts=0, progress=1.0, cancel_requested=False,
+              request_hash=source.request_hash, tenant=check_tenant(tenant), cases=source.cases,
+              message=f"done: the result of the identical job {source.id}", started_at=now,
+              finished_at=now)
+    session.add(job)
+    session.flush()
+    return job
+
+
+def get_job(session: Session, id: str, tenant: str | None = None, kind: str | None = None,
+            with_result: bool = False) -> Job | None:
+    """The job ``id`` (of ``tenant`` and of ``kind``, when given), its ``result`` loaded when
+    ``with_result``; ``None`` if there is no such job."""
+    options = [undefer(Job.result)] if with_result else []
+    job = session.get(Job, id, options=options)
+    if job is None or (tenant is not None and job.tenant != tenant) or \
+            (kind is not None and job.kind != kind):
+        return None
+    return job
+
+
+def cancel_job(session: Session, id: str, tenant: str | None = None) -> Job | None:
+    """Cancel the job ``id`` (of ``tenant`` when given): a queued one at once, a running one
+    asked to stop at its next progress point (``cancel_requested``); a final job is left as it
+    is.  The job afterwards, or ``None`` if there is no such job."""
+    owned = [Job.id == id] + ([] if tenant is None else [Job.tenant == tenant])
+    session.execute(update(Job).where(*owned, Job.status == "queued")
+                    .values(status="cancelled", finished_at=utc_now(),
+                            message="cancelled before it started"))
+    session.execute(update(Job).where(*owned, Job.status == "running")
+                    .values(cancel_requested=True))
+    return get_job(session, id, tenant=tenant)
+
+
+LIVE_JOB_STATUSES = ("queued", "running")
+"""The statuses in which a job counts against its tenant's quotas."""
+
+
+def lock_tenant(session: Session, tenant: str) -> None:
+    """Serialise the quota-checked submissions of ``tenant`` until the transaction ends: a
+    transaction-level advisory lock on PostgreSQL; on SQLite the caller's transaction must
+    have taken the write lock at BEGIN (``sqlite_immediate``), which serialises every writer."""
+    if session.get_bind().dialect.name == "postgresql":
+        session.execute(text("SELECT pg_advisory_xact_lock(hashtext(:key))"),
+                        {"key": f"ukc-quota:{check_tenant(tenant)}"})
+
+
+def tenant_load(session: Session, tenant: str) -> tuple[int, int]:
+    """``(jobs, cases)``: how many queued or running jobs ``tenant`` holds, and their cases."""
+    jobs, cases = session.execute(
+        select(func.count(), func.coalesce(func.sum(Job.cases), 0))
+        .where(Job.tenant == tenant, Job.status.in_(LIVE_JOB_STATUSES))).one()
+    return int(jobs or 0), int(cases or 0)
 
 
 def list_jobs(session: Session, limit: int, offset: int, status: str | None = None,
-              kind: str | None = None) -> tuple[list[Job], int]:
-    """Jobs, newest first, optionally only those in ``status`` and/or of ``kind``."""
-    conditions: list[ColumnElement[bool]] = []
+              kind: str | None = None, tenant: str | None = None) -> tuple[list[Job], int]:
+    """Jobs (of ``tenant`` when given), newest first, optionally only those in ``status``
+    and/or of ``kind``."""
+    conditions: list[ColumnElement[bool]] = [] if tenant is None else [Job.tenant == tenant]
     if status is not None:
         if status not in JOB_STATUSES:
             raise ValueError(f"status must be one of {', '.join(JOB_STATUSES)} (got {status!r})")

@@ -91,7 +91,8 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
             raise JobCancelled()
 
     context = JobContext(job_id=job_id, kind=job.kind, payload=job.payload, attempt=attempt,
-                         api_key_id=job.api_key_id, engine=engine, report=report)
+                         api_key_id=job.api_key_id, engine=engine, report=report,
+                         tenant=job.tenant)
     log.info("job started", job_id=job_id, kind=job.kind, attempt=attempt)
     task = TASKS.get(job.kind)
     try:

@@ -26,7 +26,7 @@ from app.core.logging import get_logger
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.tasks import TASKS
-from app.models import Job, utc_now
+from app.models import DEFAULT_TENANT, Job, utc_now
 
 FINAL_STATUSES = ("done", "failed", "cancelled")
 QUEUE_DOWN_MESSAGE = "queued; the job queue is unreachable, the job is enqueued when it is back"
@@ -49,20 +49,21 @@ def job_out(job: Job) -> dict:
 
 def submit_job(engine, queue, kind: str, payload: dict, api_key_id: str | None = None,
                max_attempts: int = 3, request_hash: str | None = None,
-               result_ref: str | None = None) -> dict:
-    """Store a queued job and put its id on the queue.  Returns ``job_out`` of it.
+               result_ref: str | None = None, tenant: str = DEFAULT_TENANT,
+               cases: int = 0) -> dict:
+    """Store a queued job of ``tenant`` and put its id on the queue.  Returns ``job_out`` of it.
 
     The job is stored in one transaction (``result_ref``: ``{id}`` stands for its id), then
     enqueued.  A database failure raises (nothing stored); a queue failure does not: the job
     stays stored, marked never enqueued, and the workers' sweep enqueues it once the queue is
-    back (its ``message`` says so).
+    back (its ``message`` says so).  ``cases``: how many cases the job computes.
     """
     if kind not in TASKS:
         raise ValueError(f"unknown job kind {kind!r}")
     with session_scope(engine) as session:
         job = repository.create_job(session, kind, payload, api_key_id=api_key_id,
                                     max_attempts=max_attempts, request_hash=request_hash,
-                                    result_ref=result_ref)
+                                    result_ref=result_ref, tenant=tenant, cases=cases)
         out = job_out(job)
     if not enqueue(engine, queue, [out["id"]]):
         out["message"] = QUEUE_DOWN_MESSAGE
@@ -134,19 +135,14 @@ def enqueue_lost_jobs(engine, queue, reenqueue_after_s: float) -> list[str]:
     return chosen
 
 
-def cancel_job(engine, job_id: str) -> dict | None:
+def cancel_job(engine, job_id: str, tenant: str | None = None) -> dict | None:
     """Cancel a queued job at once; ask a running one to stop at its next progress point.
 
-    Returns the job (``None`` if unknown).  Final jobs are left as they are.
+    Returns the job (``None`` if unknown, or of another tenant than ``tenant`` when given).
+    Final jobs are left as they are.
     """
     with session_scope(engine) as session:
-        now = utc_now()
-        session.execute(update(Job).where(Job.id == job_id, Job.status == "queued")
-                        .values(status="cancelled", finished_at=now,
-                                message="cancelled before it started"))
-        session.execute(update(Job).where(Job.id == job_id, Job.status == "running")
-                        .values(cancel_requested=True))
-        job = session.get(Job, job_id)
+        job = repository.cancel_job(session, job_id, tenant=tenant)
         return None if job is None else job_out(job)
 
 

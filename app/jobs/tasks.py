@@ -15,6 +15,8 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import Any
 
+from app.models.tenant import DEFAULT_TENANT
+
 TASKS: dict[str, Callable[[JobContext], dict]] = {}
 TASK_MODULES = ("app.jobs.batch_tasks", "app.jobs.panel_tasks")
 """Modules whose import registers further tasks (``load_tasks`` imports them)."""
@@ -54,6 +56,8 @@ class JobContext:
     api_key_id: str | None
     engine: Any
     report: Callable[[float, str | None], None]
+    tenant: str = DEFAULT_TENANT
+    """The tenant that submitted the job (what the task stores belongs to it)."""
 
     def progress(self, fraction: float, message: str | None = None) -> None:
         """Record progress (0..1) and a message; refresh the heartbeat; stop if cancelled."""

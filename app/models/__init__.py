@@ -5,20 +5,34 @@ from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
 from app.models.ship import Ship
+from app.models.tenant import (
+    DEFAULT_TENANT,
+    TENANT_LENGTH,
+    TENANT_PATTERN,
+    EncounterOwner,
+    UkcCheckOwner,
+    check_tenant,
+)
 from app.models.ukc_check import UkcCheck
 from app.models.worker import READINESS_PROBE_ID, ReadinessProbe, Worker
 
 __all__ = [
+    "DEFAULT_TENANT",
     "API_KEY_SCOPES",
     "ApiKey",
     "Base",
     "Encounter",
+    "EncounterOwner",
     "JOB_STATUSES",
     "Job",
     "READINESS_PROBE_ID",
     "ReadinessProbe",
     "Ship",
+    "TENANT_LENGTH",
+    "TENANT_PATTERN",
+    "check_tenant",
     "UkcCheck",
+    "UkcCheckOwner",
     "UTCDateTime",
     "new_id",
     "utc_now",

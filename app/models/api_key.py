@@ -8,6 +8,7 @@ from sqlalchemy import CheckConstraint, String
 from sqlalchemy.orm import Mapped, mapped_column
 
 from app.models.base import ID_LENGTH, NAME_LENGTH, Base, UTCDateTime, new_id, utc_now
+from app.models.tenant import TENANT_LENGTH
 
 API_KEY_SCOPES = ("read", "compute", "admin")
 """Scopes in increasing order of rights (``compute`` includes ``read``, ``admin`` both)."""
@@ -29,6 +30,8 @@ class ApiKey(Base):
     prefix: Mapped[str] = mapped_column(String(KEY_PREFIX_LENGTH))
     key_hash: Mapped[str] = mapped_column(String(64), unique=True, index=True)
     scope: Mapped[str] = mapped_column(String(16))
+    tenant: Mapped[str] = mapped_column(String(TENANT_LENGTH), index=True)
+    """The tenant (organisation) it belongs to (``app.models.tenant``)."""
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utc_now)
     revoked_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
     last_used_at: Mapped[datetime | None] = mapped_column(UTCDateTime)

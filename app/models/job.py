@@ -18,6 +18,7 @@ from app.models.base import (
     new_id,
     utc_now,
 )
+from app.models.tenant import TENANT_LENGTH
 
 JOB_STATUSES = ("queued", "running", "done", "failed", "cancelled")
 """Every state a job can be in (``done``, ``failed`` and ``cancelled`` are final)."""
@@ -33,6 +34,7 @@ class Job(Base):
         CheckConstraint("progress >= 0 AND progress <= 1", name="progress"),
         CheckConstraint("attempts >= 0", name="attempts"),
         CheckConstraint("max_attempts >= 1", name="max_attempts"),
+        CheckConstraint("cases >= 0", name="cases"),
     )
 
     id: Mapped[str] = mapped_column(String(ID_LENGTH), primary_key=True, default=new_id)
@@ -42,6 +44,11 @@ class Job(Base):
     attempts: Mapped[int] = mapped_column(default=0, server_default=text("0"))
     max_attempts: Mapped[int] = mapped_column(default=3, server_default=text("3"))
     payload: Mapped[JSONObject] = mapped_column(JSONDocument)
+    tenant: Mapped[str] = mapped_column(String(TENANT_LENGTH), index=True)
+    """The tenant (organisation) it belongs to (``app.models.tenant``)."""
+    cases: Mapped[int] = mapped_column(default=0, server_default=text("0"))
+    """How many cases the job computes (a batch's valid cases, a panel run's positions or
+    wave problems): what the per-tenant case quota counts while it is queued or running."""
     progress: Mapped[float] = mapped_column(Float, default=0.0, server_default=text("0"))
     message: Mapped[str | None] = mapped_column(Text)
     error: Mapped[str | None] = mapped_column(Text)

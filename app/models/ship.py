@@ -17,6 +17,7 @@ from app.models.base import (
     new_id,
     utc_now,
 )
+from app.models.tenant import TENANT_LENGTH
 
 
 class Ship(Base):
@@ -27,6 +28,8 @@ class Ship(Base):
     id: Mapped[str] = mapped_column(String(ID_LENGTH), primary_key=True, default=new_id)
     name: Mapped[str] = mapped_column(String(NAME_LENGTH), index=True)
     spec: Mapped[JSONObject] = mapped_column(JSONDocument)
+    tenant: Mapped[str] = mapped_column(String(TENANT_LENGTH), index=True)
+    """The tenant (organisation) it belongs to (``app.models.tenant``)."""
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utc_now, index=True)
     api_key_id: Mapped[str | None] = mapped_column(
         String(ID_LENGTH), ForeignKey("api_keys.id", ondelete="SET NULL"))

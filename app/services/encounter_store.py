@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 
 from app.db import repository
+from app.models import DEFAULT_TENANT
 from app.schemas.encounter import EncounterRequest
 from app.services.canonical import canonical_encounter, request_hash
 from app.services.encounters import solve_encounter
@@ -30,28 +31,40 @@ def personalised(stored: dict, encounter_id: str, cached: bool,
 
 def encounter_through_cache(session_factory, request: EncounterRequest,
                             api_key_id: str | None = None, job_id: str | None = None,
-                            on_solve=None) -> tuple[dict, bool]:
+                            on_solve=None, tenant: str = DEFAULT_TENANT,
+                            ships_of: str | None = None) -> tuple[dict, bool]:
     """The answer to ``request`` and whether it was newly computed.
+
+    The cache is shared by every tenant; ``tenant`` is recorded as an owner of the stored
+    encounter whether it was computed now or served from the cache, so that it appears in
+    that tenant's list.
 
     Parameters
     ----------
     session_factory : callable
         Returns a context manager yielding a database session (committing on exit).
+    tenant : str
+        The tenant asking.
+    ships_of : str, optional
+        Only this tenant's stored ships may be named by ``ship_id`` (``None``: any tenant's,
+        for an admin).
     on_solve : callable, optional
         Called with the solve time in seconds when the encounter is solved here.
     """
     with session_factory() as session:
-        resolved = resolve_stored_ships(request, session)
+        resolved = resolve_stored_ships(request, session, tenant=ships_of)
         canonical = canonical_encounter(resolved)
         key = request_hash(canonical)
         row = repository.find_encounter(session, key)
         if row is not None:
+            repository.own_encounter(session, row.id, tenant)
             return personalised(row.result, row.id, True, resolved), False
     with FLIGHTS.claim(key) as leader:
         if not leader:
             with session_factory() as session:
                 row = repository.find_encounter(session, key)
                 if row is not None:
+                    repository.own_encounter(session, row.id, tenant)
                     return personalised(row.result, row.id, True, resolved), False
         start = time.perf_counter()
         answer = solve_encounter(resolved).model_dump()
@@ -62,12 +75,14 @@ def encounter_through_cache(session_factory, request: EncounterRequest,
                 session, key, request.model_dump(mode="json"), canonical, answer,
                 ship_name=resolved.ship.name or answer["ships"][0]["hull_name"],
                 other_name=resolved.other.name or answer["ships"][1]["hull_name"],
-                kind=resolved.kind, api_key_id=api_key_id, job_id=job_id)
+                kind=resolved.kind, api_key_id=api_key_id, job_id=job_id, tenant=tenant)
             return personalised(row.result, row.id, not created, resolved), created
 
 
-def stored_encounter(session, encounter_id: str) -> dict:
-    row = repository.get_encounter(session, encounter_id)
+def stored_encounter(session, encounter_id: str, tenant: str | None = None) -> dict:
+    """The stored encounter ``encounter_id`` (one ``tenant`` asked for, when given);
+    :class:`NotFound` if none."""
+    row = repository.get_encounter(session, encounter_id, tenant=tenant)
     if row is None:
         raise NotFound(f"no stored encounter {encounter_id!r}")
     return {**row.result, "id": row.id, "cached": True}

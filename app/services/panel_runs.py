@@ -18,7 +18,7 @@ import numpy as np
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.service import job_out, submit_job
-from app.models import Job
+from app.models import DEFAULT_TENANT, Job
 from app.schemas.panel_run import PanelEncounterRequest, PanelWavesRequest
 from app.schemas.ship import HullSpec
 from app.services.canonical import canonical_encounter, request_hash, rounded
@@ -76,12 +76,14 @@ def check_panel_run(request: PanelEncounterRequest) -> list[str]:
                                  density=_density(request), n_positions=request.positions)
 
 
-def _resolve_wave_ships(request: PanelWavesRequest, session) -> PanelWavesRequest:
-    """``request`` with every ``ships[i].hull.ship_id`` replaced by the stored hull."""
+def _resolve_wave_ships(request: PanelWavesRequest, session,
+                        tenant: str | None = None) -> PanelWavesRequest:
+    """``request`` with every ``ships[i].hull.ship_id`` replaced by the stored hull (a ship of
+    ``tenant`` when given)."""
     ships = []
     for i, spec in enumerate(request.ships):
         if spec.hull.kind == "ship_id":
-            row = repository.get_ship(session, spec.hull.ship_id)
+            row = repository.get_ship(session, spec.hull.ship_id, tenant=tenant)
             if row is None:
                 raise InputError(f"ships[{i}].hull.ship_id",
                                  f"no stored ship {spec.hull.ship_id!r}")
@@ -103,15 +105,28 @@ def canonical_panel_waves(request: PanelWavesRequest) -> dict:
     return {**body, "model": WAVES_MODEL_VERSION}
 
 
+def panel_run_cases(request) -> int:
+    """How many cases a resolved panel run computes (what the case quota counts): the
+    positions of an encounter, the wave frequencies times the headings of a wave run."""
+    if request.problem == "waves":
+        frequencies = request.frequencies_rad_s or request.wavelength_over_length or ()
+        return len(frequencies) * len(request.headings_deg)
+    return request.positions
+
+
 def submit_panel_run(engine, queue, request, api_key_id: str | None,
-                     max_attempts: int = 3) -> tuple[dict, bool]:
-    """Queue ``request`` (or find the identical run): the job as the API shows it, and whether
-    it was found rather than queued."""
+                     max_attempts: int = 3, tenant: str = DEFAULT_TENANT,
+                     ships_of: str | None = None) -> tuple[dict, bool]:
+    """Queue ``request`` for ``tenant`` (or find the identical run of that tenant): the job as
+    the API shows it, and whether it was found rather than queued.  An identical run that
+    another tenant has finished is copied into a done job of ``tenant`` (the physics is
+    shared, the job is not).  Stored ships are those of
+    ``ships_of`` (``None``: any tenant's)."""
     with session_scope(engine) as session:
         if request.problem == "waves":
-            resolved = _resolve_wave_ships(request, session)
+            resolved = _resolve_wave_ships(request, session, tenant=ships_of)
         else:
-            resolved = resolve_stored_ships(request, session)
+            resolved = resolve_stored_ships(request, session, tenant=ships_of)
     if resolved.problem == "waves":
         check_wave_run(resolved)
         canonical = canonical_panel_waves(resolved)
@@ -120,14 +135,21 @@ def submit_panel_run(engine, queue, request, api_key_id: str | None,
         canonical = canonical_panel_encounter(resolved)
     key = request_hash(canonical)
     with session_scope(engine) as session:
-        existing = repository.find_live_job(session, JOB_KIND, key)
+        existing = repository.find_live_job(session, JOB_KIND, key, tenant=tenant)
         if existing is not None:
             return job_out(existing), True
+        done = repository.find_live_job(session, JOB_KIND, key, statuses=("done",))
+        if done is not None:  # another tenant's: the answer is shared, the job is this one's
+            session.refresh(done, ["result"])
+            copy = repository.copy_done_job(session, done, tenant, api_key_id=api_key_id,
+                                            result_ref="/v1/panel-runs/{id}")
+            return job_out(copy), True
     payload = {"problem": resolved.problem, "request": resolved.model_dump(mode="json"),
                "canonical": canonical}
     job = submit_job(engine, queue, JOB_KIND, payload, api_key_id=api_key_id,
                      max_attempts=max_attempts, request_hash=key,
-                     result_ref="/v1/panel-runs/{id}")
+                     result_ref="/v1/panel-runs/{id}", tenant=tenant,
+                     cases=panel_run_cases(resolved))
     return job, False
 
 

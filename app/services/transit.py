@@ -10,6 +10,7 @@ from datetime import UTC, datetime
 
 import numpy as np
 
+from app.models import DEFAULT_TENANT
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
 from app.services.canonical import canonical_hull, rounded
@@ -159,18 +160,21 @@ def canonical_transit(request: TransitRequest) -> dict:
 
 
 def transit_through_cache(session_factory, request: TransitRequest,
-                          api_key_id: str | None = None) -> tuple[dict, bool]:
+                          api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
+                          ships_of: str | None = None) -> tuple[dict, bool]:
     """``POST /v1/transits`` through the cache (:func:`app.services.ukc.through_cache`)."""
     return through_cache(session_factory, request, "transit", canonical_transit,
-                         compute_transit, ("ship",), api_key_id)
+                         compute_transit, ("ship",), api_key_id, tenant=tenant,
+                         ships_of=ships_of)
 
 
-def stored_transit(session, transit_id: str) -> dict:
-    return stored_result(session, transit_id, "transit")
+def stored_transit(session, transit_id: str, tenant: str | None = None) -> dict:
+    return stored_result(session, transit_id, "transit", tenant)
 
 
-def list_transits(session, limit: int, offset: int, ship: str | None) -> dict:
-    return list_results(session, "transit", limit, offset, ship)
+def list_transits(session, limit: int, offset: int, ship: str | None,
+                  tenant: str | None = None) -> dict:
+    return list_results(session, "transit", limit, offset, ship, tenant=tenant)
 
 
 def transit_csv(answer: dict) -> str:

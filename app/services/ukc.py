@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 
 from app.db import repository
+from app.models import DEFAULT_TENANT
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
 from app.schemas.water import WaterSpec
 from app.services.canonical import canonical_hull, request_hash, rounded
@@ -203,58 +204,68 @@ def canonical_check(request: UkcCheckRequest) -> dict:
 
 
 def through_cache(session_factory, request, kind: str, canonical, compute,
-                  fields: tuple[str, ...], api_key_id: str | None = None) -> tuple[dict, bool]:
+                  fields: tuple[str, ...], api_key_id: str | None = None,
+                  tenant: str = DEFAULT_TENANT, ships_of: str | None = None
+                  ) -> tuple[dict, bool]:
     """The answer to a check (``kind`` ``point``) or transit request and whether it was newly
-    computed: stored ships resolved (``fields``), the canonical form's hash looked up, else
-    ``compute`` run and the answer stored (once, even when two requests race)."""
+    computed: stored ships resolved (``fields``; only those of ``ships_of`` when given), the
+    canonical form's hash looked up, else ``compute`` run and the answer stored (once, even
+    when two requests race).  The cache is shared; ``tenant`` is recorded as an owner of the
+    stored row either way (it appears in that tenant's list)."""
     with session_factory() as session:
-        resolved = resolve_stored_ships(request, session, fields=fields)
+        resolved = resolve_stored_ships(request, session, fields=fields, tenant=ships_of)
         key = request_hash(canonical(resolved))
         row = repository.find_ukc_check(session, key)
         if row is not None:
+            repository.own_ukc_check(session, row.id, tenant)
             return {**row.result, "id": row.id, "cached": True,
                     "ship_name": request.ship.name}, False
     answer = compute(resolved)
     with session_factory() as session:
         row, created = repository.store_ukc_check(
             session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
-            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id)
+            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id,
+            tenant=tenant)
         return {**row.result, "id": row.id, "cached": not created}, created
 
 
 def check_through_cache(session_factory, request: UkcCheckRequest,
-                        api_key_id: str | None = None) -> tuple[dict, bool]:
+                        api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
+                        ships_of: str | None = None) -> tuple[dict, bool]:
     """``POST /v1/ukc-checks`` through the cache (:func:`through_cache`)."""
     fields = ("ship",) + (("other",) if request.other else ())
     return through_cache(session_factory, request, "point", canonical_check, compute_check,
-                         fields, api_key_id)
+                         fields, api_key_id, tenant=tenant, ships_of=ships_of)
 
 
-def stored_result(session, result_id: str, kind: str) -> dict:
-    """A stored check (``kind`` ``point``) or transit by id; :class:`NotFound` if none."""
-    row = repository.get_ukc_check(session, result_id, kind=kind)
+def stored_result(session, result_id: str, kind: str, tenant: str | None = None) -> dict:
+    """A stored check (``kind`` ``point``) or transit by id (one ``tenant`` asked for, when
+    given); :class:`NotFound` if none."""
+    row = repository.get_ukc_check(session, result_id, kind=kind, tenant=tenant)
     if row is None:
         what = "UKC check" if kind == "point" else kind
         raise NotFound(f"no stored {what} {result_id!r}")
     return {**row.result, "id": row.id, "cached": True}
 
 
-def stored_check(session, check_id: str) -> dict:
-    return stored_result(session, check_id, "point")
+def stored_check(session, check_id: str, tenant: str | None = None) -> dict:
+    return stored_result(session, check_id, "point", tenant)
 
 
 def list_results(session, kind: str, limit: int, offset: int, ship: str | None,
-                 verdict: str | None = None) -> dict:
-    """Stored checks or transits, newest first (without their answers)."""
-    rows, total = repository.list_ukc_checks(session, kind, limit, offset, ship, verdict)
+                 verdict: str | None = None, tenant: str | None = None) -> dict:
+    """Stored checks or transits (those ``tenant`` asked for, when given), newest first
+    (without their answers)."""
+    rows, total = repository.list_ukc_checks(session, kind, limit, offset, ship, verdict,
+                                             tenant=tenant)
     return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
                        "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
             "total": total, "limit": limit, "offset": offset}
 
 
 def list_checks(session, limit: int, offset: int, ship: str | None,
-                verdict: str | None) -> dict:
-    return list_results(session, "point", limit, offset, ship, verdict)
+                verdict: str | None, tenant: str | None = None) -> dict:
+    return list_results(session, "point", limit, offset, ship, verdict, tenant)
 
 
 def policy_presets() -> list[dict]:

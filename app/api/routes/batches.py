@@ -5,15 +5,15 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
-from sqlalchemy.orm import Session, undefer
+from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import Principal, get_session, require_scope
 from app.api.responses import json_response
+from app.db import repository
 from app.jobs import batch_tasks  # noqa: F401 - registers the batch task
 from app.jobs.queue import get_queue
 from app.jobs.service import job_out, submit_job
-from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.batch import BatchOut, BatchSubmittedOut
 from app.schemas.encounter import ENCOUNTER_EXAMPLE
@@ -150,7 +150,8 @@ def _submit(request: Request, body: bytes, media: str, charset: str | None,
     state, settings = request.app.state, request.app.state.settings
     queue = getattr(state, "queue", None) or get_queue(settings)
     job = submit_job(state.engine, queue, "batch", batch.payload(), api_key_id=principal.key_id,
-                     max_attempts=settings.job_max_attempts, result_ref="/v1/batches/{id}")
+                     max_attempts=settings.job_max_attempts, result_ref="/v1/batches/{id}",
+                     tenant=principal.tenant, cases=len(batch.cases))
     return {**job, "cases": batch.total,
             "valid_cases": len(batch.cases), "invalid_rows": batch.invalid_rows}
 
@@ -183,15 +184,16 @@ def _not_found(batch_id: str) -> HTTPException:
             responses={200: {"description": "The batch (JSON), or its results (CSV).",
                              "content": {"text/csv": {"schema": {"type": "string"}}}},
                        409: {"model": ErrorResponse,
-                             "description": "CSV asked for a batch that is not done."}},
-            dependencies=[Depends(require_scope("read"))])
+                             "description": "CSV asked for a batch that is not done."}})
 def read_batch(batch_id: str, request: Request,
                session: Annotated[Session, Depends(get_session)],
+               principal: Annotated[Principal, Depends(require_scope("read"))],
                format: Annotated[Literal["json", "csv"] | None, Query(
                    description="csv: the results as CSV (as `Accept: text/csv`).")] = None
                ) -> Response:
-    job = session.get(Job, batch_id, options=[undefer(Job.result)])
-    if job is None or job.kind != "batch":
+    job = repository.get_job(session, batch_id, tenant=principal.visible_tenant, kind="batch",
+                             with_result=True)
+    if job is None:
         raise _not_found(batch_id)
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
         "accept", ""))

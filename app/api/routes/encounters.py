@@ -34,14 +34,16 @@ def post_encounter(body: EncounterRequest, request: Request,
     engine = request.app.state.engine
     answer, created = encounter_through_cache(
         lambda: session_scope(engine), body, api_key_id=principal.key_id,
-        on_solve=lambda seconds: observe_solve("encounter", seconds))
+        on_solve=lambda seconds: observe_solve("encounter", seconds), tenant=principal.tenant,
+        ships_of=principal.visible_tenant)
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
 
 
-@router.get("/encounters", summary="Stored encounters, newest first",
-            dependencies=[Depends(require_scope("read"))])
+@router.get("/encounters", summary="Stored encounters the key's tenant asked for (admin: "
+            "every one), newest first")
 def list_encounters(session: Annotated[Session, Depends(get_session)],
+                    principal: Annotated[Principal, Depends(require_scope("read"))],
                     limit: Annotated[int, Query(ge=1, le=500)] = 50,
                     offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                     ship: Annotated[str | None, Query(max_length=200, description=
@@ -52,7 +54,8 @@ def list_encounters(session: Annotated[Session, Depends(get_session)],
                         description="Stored before this date or time.")] = None,
                     ) -> dict:
     rows, total = repository.list_encounters(session, limit=limit, offset=offset, ship=ship,
-                                             since=since, until=until)
+                                             since=since, until=until,
+                                             tenant=principal.visible_tenant)
     return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(), "kind": r.kind,
                        "ship_name": r.ship_name, "other_name": r.other_name} for r in rows],
             "total": total, "limit": limit, "offset": offset}
@@ -60,13 +63,13 @@ def list_encounters(session: Annotated[Session, Depends(get_session)],
 
 @router.get("/encounters/{encounter_id}", response_model=EncounterResponse,
             summary="A stored encounter (JSON, or the histories as CSV)",
-            responses={200: {"content": {"text/csv": {}}}},
-            dependencies=[Depends(require_scope("read"))])
+            responses={200: {"content": {"text/csv": {}}}})
 def read_encounter(encounter_id: str, request: Request,
                    session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))],
                    format: Annotated[Literal["json", "csv"] | None, Query()] = None):
     try:
-        answer = stored_encounter(session, encounter_id)
+        answer = stored_encounter(session, encounter_id, tenant=principal.visible_tenant)
     except NotFound as exc:
         raise _not_found(exc) from exc
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
@@ -78,12 +81,12 @@ def read_encounter(encounter_id: str, request: Request,
 
 
 @router.get("/encounters/{encounter_id}/plot.{fmt}", summary="Plot of a stored encounter",
-            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}},
-            dependencies=[Depends(require_scope("read"))])
+            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}})
 def plot_encounter(encounter_id: str, fmt: Literal["png", "svg"],
-                   session: Annotated[Session, Depends(get_session)]):
+                   session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))]):
     try:
-        answer = stored_encounter(session, encounter_id)
+        answer = stored_encounter(session, encounter_id, tenant=principal.visible_tenant)
     except NotFound as exc:
         raise _not_found(exc) from exc
     return Response(render(encounter_figure(answer), fmt), media_type=FORMATS[fmt])

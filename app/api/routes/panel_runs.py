@@ -6,11 +6,12 @@ import base64
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Body, Depends, HTTPException, Query, Request, Response
-from sqlalchemy.orm import Session, undefer
+from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import Principal, get_session, require_scope
 from app.api.responses import json_response
+from app.db import repository
 from app.jobs import panel_tasks  # noqa: F401 - registers the panel_run task
 from app.jobs.queue import get_queue
 from app.models import Job
@@ -79,17 +80,20 @@ async def post_panel_run(
             "waves": {"value": PANEL_WAVES_EXAMPLE}})]) -> Response:
     state, settings = request.app.state, request.app.state.settings
     queue = getattr(state, "queue", None) or get_queue(settings)
-    job, cached = await run_in_threadpool(submit_panel_run, state.engine, queue, body,
-                                          principal.key_id, settings.job_max_attempts)
+    job, cached = await run_in_threadpool(
+        submit_panel_run, state.engine, queue, body, principal.key_id,
+        settings.job_max_attempts, tenant=principal.tenant,
+        ships_of=principal.visible_tenant)
     answer = {**job, "problem": body.problem, "cached": cached, "result": None}
     response = json_response(answer, status_code=202)
     response.headers["Location"] = job["result_ref"] or f"/v1/panel-runs/{job['id']}"
     return response
 
 
-def _load(session: Session, run_id: str) -> Job:
-    job = session.get(Job, run_id, options=[undefer(Job.result)])
-    if job is None or job.kind != JOB_KIND:
+def _load(session: Session, run_id: str, principal: Principal) -> Job:
+    job = repository.get_job(session, run_id, tenant=principal.visible_tenant, kind=JOB_KIND,
+                             with_result=True)
+    if job is None:
         raise _not_found(run_id)
     return job
 
@@ -106,14 +110,14 @@ def _done(job: Job) -> dict:
             summary="A panel run: its job and, when done, the panel and slender-body answers "
             "side by side", responses={200: {"content": {"text/csv": {}}},
                                        409: {"model": ErrorResponse,
-                                             "description": "CSV of a run not done."}},
-            dependencies=[Depends(require_scope("read"))])
+                                             "description": "CSV of a run not done."}})
 def read_panel_run(run_id: str, request: Request,
                    session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))],
                    format: Annotated[Literal["json", "csv"] | None, Query(
                        description="csv: the panel histories (as `Accept: text/csv`).")] = None
                    ) -> Response:
-    job = _load(session, run_id)
+    job = _load(session, run_id, principal)
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
         "accept", ""))
     if wants_csv:
@@ -129,11 +133,10 @@ def read_panel_run(run_id: str, request: Request,
             "dataset (netCDF 3; complex variables as __real/__imag pairs)",
             responses={200: {"content": {"application/x-netcdf": {}}},
                        409: {"model": ErrorResponse, "description": "Not done, or not a "
-                             "wave run."}},
-            dependencies=[Depends(require_scope("read"))])
-def panel_run_dataset(run_id: str, session: Annotated[Session, Depends(get_session)]
-                      ) -> Response:
-    result = _done(_load(session, run_id))
+                             "wave run."}})
+def panel_run_dataset(run_id: str, session: Annotated[Session, Depends(get_session)],
+                      principal: Annotated[Principal, Depends(require_scope("read"))]) -> Response:
+    result = _done(_load(session, run_id, principal))
     if result.get("problem") != "waves":
         raise HTTPException(409, detail=[{"field": "run_id", "reason": "only wave runs have "
                                           "a dataset: an encounter's histories are its CSV",
@@ -146,11 +149,11 @@ def panel_run_dataset(run_id: str, session: Annotated[Session, Depends(get_sessi
 @router.get("/panel-runs/{run_id}/plot.{fmt}", summary="Plot of a finished panel run: 3-D "
             "against slender-body histories, or the RAOs of a wave run",
             responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}},
-                       409: {"model": ErrorResponse, "description": "Not done yet."}},
-            dependencies=[Depends(require_scope("read"))])
+                       409: {"model": ErrorResponse, "description": "Not done yet."}})
 def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
-                   session: Annotated[Session, Depends(get_session)]) -> Response:
-    result = _done(_load(session, run_id))
+                   session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))]) -> Response:
+    result = _done(_load(session, run_id, principal))
     if result["problem"] == "waves":
         image = render(rao_figure(result["summary"]), fmt)
     else:
@@ -164,17 +167,17 @@ def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
             "radiated with the computed motions, seed 001 eq 37) per unit wave amplitude, "
             "the snapshot at t = 0, over the control circle; waterlines drawn.",
             responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}},
-                       409: {"model": ErrorResponse, "description": "Not done yet."}},
-            dependencies=[Depends(require_scope("read"))])
+                       409: {"model": ErrorResponse, "description": "Not done yet."}})
 def plot_panel_run_waves(
         run_id: str, fmt: Literal["png", "svg"],
         session: Annotated[Session, Depends(get_session)],
+        principal: Annotated[Principal, Depends(require_scope("read"))],
         heading_deg: Annotated[Angle | None, Query(
             description="One of the run's headings_deg (default: the first).")] = None,
         index: Annotated[int, Query(ge=0, le=MAX_FREQUENCIES, description="Position of the "
                                     "wave frequency in the summary's omega_rad_s.")] = 0
         ) -> Response:
-    result = _done(_load(session, run_id))
+    result = _done(_load(session, run_id, principal))
     if result.get("problem") != "waves" or not result.get("wave_pattern"):
         reason = "only wave runs have a wave pattern" if result.get("problem") != "waves" \
             else "this wave run was solved before wave patterns were kept: submit it again"

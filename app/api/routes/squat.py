@@ -5,7 +5,7 @@ from typing import Annotated
 from fastapi import APIRouter, Depends
 from sqlalchemy.orm import Session
 
-from app.api.deps import get_session, require_scope
+from app.api.deps import Principal, get_session, require_scope
 from app.api.routes.metrics import solve_timer
 from app.schemas.base import ERROR_RESPONSES
 from app.schemas.squat import SquatRequest, SquatResponse
@@ -16,11 +16,13 @@ router = APIRouter(prefix="/v1", tags=["squat"], responses=ERROR_RESPONSES)
 
 
 @router.post("/squat", response_model=SquatResponse,
-             summary="Steady sinkage, trim and keel clearance of one ship",
-             dependencies=[Depends(require_scope("compute"))])
+             summary="Steady sinkage, trim and keel clearance of one ship")
 def post_squat(request: SquatRequest,
-               session: Annotated[Session, Depends(get_session)]) -> SquatResponse:
+               session: Annotated[Session, Depends(get_session)],
+               principal: Annotated[Principal, Depends(require_scope("compute"))]
+               ) -> SquatResponse:
     if request.ship.hull.kind == "ship_id":
-        request = resolve_stored_ships(request, session, fields=("ship",))
+        request = resolve_stored_ships(request, session, fields=("ship",),
+                                       tenant=principal.visible_tenant)
     with solve_timer("squat"):
         return compute_squat(request)

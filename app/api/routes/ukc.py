@@ -30,7 +30,9 @@ def post_ukc_check(body: UkcCheckRequest, request: Request,
                    principal: Annotated[Principal, Depends(require_scope("compute"))]):
     engine = request.app.state.engine
     answer, created = check_through_cache(lambda: session_scope(engine), body,
-                                          api_key_id=principal.key_id)
+                                          api_key_id=principal.key_id,
+                                          tenant=principal.tenant,
+                                          ships_of=principal.visible_tenant)
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
 
@@ -41,21 +43,23 @@ def get_policy_presets() -> dict:
     return {"items": policy_presets()}
 
 
-@router.get("/ukc-checks", summary="Stored UKC checks, newest first",
-            dependencies=[Depends(require_scope("read"))])
+@router.get("/ukc-checks", summary="Stored UKC checks the key's tenant asked for (admin: every "
+            "one), newest first")
 def get_ukc_checks(session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))],
                    limit: Annotated[int, Query(ge=1, le=500)] = 50,
                    offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                    ship: Annotated[str | None, Query(max_length=200)] = None,
                    verdict: Literal["go", "no_go"] | None = None) -> dict:
-    return list_checks(session, limit, offset, ship, verdict)
+    return list_checks(session, limit, offset, ship, verdict, principal.visible_tenant)
 
 
 @router.get("/ukc-checks/{check_id}", response_model=UkcCheckResponse,
-            summary="A stored UKC check", dependencies=[Depends(require_scope("read"))])
-def get_ukc_check(check_id: str, session: Annotated[Session, Depends(get_session)]):
+            summary="A stored UKC check (404 for one the key's tenant did not ask for)")
+def get_ukc_check(check_id: str, session: Annotated[Session, Depends(get_session)],
+                  principal: Annotated[Principal, Depends(require_scope("read"))]):
     try:
-        return json_response(stored_check(session, check_id))
+        return json_response(stored_check(session, check_id, principal.visible_tenant))
     except NotFound as exc:
         raise HTTPException(404, detail=[{"field": "check_id", "reason": str(exc),
                                           "type": "not_found"}]) from exc
@@ -70,23 +74,26 @@ def post_transit(body: TransitRequest, request: Request,
                  principal: Annotated[Principal, Depends(require_scope("compute"))]):
     engine = request.app.state.engine
     answer, created = transit_through_cache(lambda: session_scope(engine), body,
-                                            api_key_id=principal.key_id)
+                                            api_key_id=principal.key_id,
+                                            tenant=principal.tenant,
+                                            ships_of=principal.visible_tenant)
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
 
 
-@router.get("/transits", summary="Stored transits, newest first",
-            dependencies=[Depends(require_scope("read"))])
+@router.get("/transits", summary="Stored transits the key's tenant asked for (admin: every "
+            "one), newest first")
 def get_transits(session: Annotated[Session, Depends(get_session)],
+                 principal: Annotated[Principal, Depends(require_scope("read"))],
                  limit: Annotated[int, Query(ge=1, le=500)] = 50,
                  offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                  ship: Annotated[str | None, Query(max_length=200)] = None) -> dict:
-    return list_transits(session, limit, offset, ship)
+    return list_transits(session, limit, offset, ship, principal.visible_tenant)
 
 
-def _stored_transit(session, transit_id: str) -> dict:
+def _stored_transit(session, transit_id: str, principal: Principal) -> dict:
     try:
-        return stored_transit(session, transit_id)
+        return stored_transit(session, transit_id, principal.visible_tenant)
     except NotFound as exc:
         raise HTTPException(404, detail=[{"field": "transit_id", "reason": str(exc),
                                           "type": "not_found"}]) from exc
@@ -94,12 +101,12 @@ def _stored_transit(session, transit_id: str) -> dict:
 
 @router.get("/transits/{transit_id}", response_model=TransitResponse,
             summary="A stored transit (JSON, or the route and departures as CSV)",
-            responses={200: {"content": {"text/csv": {}}}},
-            dependencies=[Depends(require_scope("read"))])
+            responses={200: {"content": {"text/csv": {}}}})
 def get_transit(transit_id: str, request: Request,
                 session: Annotated[Session, Depends(get_session)],
+                principal: Annotated[Principal, Depends(require_scope("read"))],
                 format: Annotated[Literal["json", "csv"] | None, Query()] = None):
-    answer = _stored_transit(session, transit_id)
+    answer = _stored_transit(session, transit_id, principal)
     if format == "csv" or (format is None and "text/csv" in request.headers.get("accept", "")):
         return Response(transit_csv(answer), media_type="text/csv", headers={
             "Content-Disposition": f'attachment; filename="transit-{transit_id}.csv"'})
@@ -108,9 +115,9 @@ def get_transit(transit_id: str, request: Request,
 
 @router.get("/transits/{transit_id}/plot.{fmt}",
             summary="UKC along the route (allowances stacked) and the window over time",
-            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}},
-            dependencies=[Depends(require_scope("read"))])
+            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}})
 def plot_transit(transit_id: str, fmt: Literal["png", "svg"],
-                 session: Annotated[Session, Depends(get_session)]):
-    answer = _stored_transit(session, transit_id)
+                 session: Annotated[Session, Depends(get_session)],
+                 principal: Annotated[Principal, Depends(require_scope("read"))]):
+    answer = _stored_transit(session, transit_id, principal)
     return Response(render(transit_figure(answer), fmt), media_type=FORMATS[fmt])
