@@ -45,6 +45,8 @@ RETRY_AFTER_S = 5
 """``Retry-After`` of a 503 for an unreachable database or queue, s."""
 DISK_FULL_RETRY_AFTER_S = 30
 """``Retry-After`` of a 503 for a full disk, s (freeing space takes an operator)."""
+QUOTA_RETRY_AFTER_S = 30
+"""``Retry-After`` of a 429 for a tenant over its job quota, s (jobs take a while to end)."""
 
 SQLITE_OUTAGE_MESSAGES = ("database or disk is full", "database is locked", "database is busy",
                           "disk i/o error", "unable to open database file",
@@ -149,7 +151,20 @@ def solver_details(exc: SolverError) -> list[dict]:
     return [{"field": exc.field, "reason": exc.reason, "type": kind, "loc": [*where, *parts]}]
 
 
+def quota_details(exc) -> list[dict]:
+    """The body entries of a 429 for ``app.jobs.service.QuotaExceeded``: the field names the
+    quota (``quota.jobs`` or ``quota.cases``)."""
+    return [{"field": f"quota.{exc.quota}", "reason": str(exc), "type": "quota_exceeded"}]
+
+
 def install_error_handlers(app: FastAPI) -> None:
+    from app.jobs.service import QuotaExceeded
+
+    @app.exception_handler(QuotaExceeded)
+    async def _quota(request: Request, exc: QuotaExceeded):
+        return JSONResponse(status_code=429, content={"detail": quota_details(exc)},
+                            headers={"Retry-After": str(QUOTA_RETRY_AFTER_S)})
+
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError):
         return JSONResponse(status_code=422, content={"detail": validation_details(exc.errors())})

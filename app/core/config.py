@@ -31,6 +31,11 @@ class Settings(BaseSettings):
     default_tenant: str = Field(DEFAULT_TENANT, pattern=TENANT_PATTERN, description="Tenant "
                                 "of the keys given none, and the one implicit tenant of a "
                                 "service without keys.")
+    quota_jobs: int = Field(20, ge=0, description="Queued and running jobs one tenant may hold at "
+                            "once (further submissions: 429); 0 = unlimited.")
+    quota_cases: int = Field(20_000, ge=0, description="Cases (batch cases, panel-run positions or "
+                             "wave problems) one tenant's queued and running jobs may hold at "
+                             "once (further submissions: 429); 0 = unlimited.")
     max_body_bytes: int = Field(2_000_000, description="Largest accepted request body, bytes.")
     database_url: str = Field("", description="SQLAlchemy URL of the database; empty: SQLite "
                               "file `ukc.db` in the data directory.")

@@ -14,10 +14,16 @@ the queue:
 
 A duplicate message is harmless: the claim (``app.jobs.runner.claim``) is a conditional UPDATE
 that only one delivery can win.
+
+Quotas: a submission with a :class:`Quota` counts the tenant's queued and running jobs and
+their cases in the job table (the truth, shared by every process) inside the transaction that
+stores the job, serialised per tenant (``repository.lock_tenant``), and raises
+:class:`QuotaExceeded` instead of storing when the job would exceed either limit.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from datetime import timedelta
 
 from sqlalchemy import func, select, update
@@ -27,6 +33,7 @@ from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.tasks import TASKS
 from app.models import DEFAULT_TENANT, Job, utc_now
+from solver.errors import InputError
 
 FINAL_STATUSES = ("done", "failed", "cancelled")
 QUEUE_DOWN_MESSAGE = "queued; the job queue is unreachable, the job is enqueued when it is back"
@@ -47,20 +54,71 @@ def job_out(job: Job) -> dict:
             "cancel_requested": job.cancel_requested}
 
 
+@dataclass(frozen=True)
+class Quota:
+    """How much one tenant may hold at once in queued and running jobs: ``jobs`` jobs and
+    ``cases`` cases (0: unlimited)."""
+
+    jobs: int
+    cases: int
+
+    @classmethod
+    def of(cls, settings) -> Quota:
+        """The quotas of ``settings`` (``UKC_QUOTA_JOBS``, ``UKC_QUOTA_CASES``)."""
+        return cls(jobs=settings.quota_jobs, cases=settings.quota_cases)
+
+    def check(self, tenant: str, held_jobs: int, held_cases: int, cases: int) -> None:
+        """Refuse one more job of ``cases`` cases for ``tenant``, which holds ``held_jobs``
+        jobs of ``held_cases`` cases: :class:`QuotaExceeded` when it would go over a quota
+        (``InputError`` on ``cases`` when the job alone is larger than the case quota: waiting
+        would not help)."""
+        if self.cases and cases > self.cases:
+            raise InputError("cases", f"{cases} cases are more than the {self.cases} a tenant "
+                             "may hold queued at once (UKC_QUOTA_CASES): split the job")
+        if self.jobs and held_jobs + 1 > self.jobs:
+            raise QuotaExceeded("jobs", tenant, self.jobs, held_jobs, 1)
+        if self.cases and held_cases + cases > self.cases:
+            raise QuotaExceeded("cases", tenant, self.cases, held_cases, cases)
+
+
+class QuotaExceeded(Exception):
+    """A submission that would take ``tenant`` over its ``quota`` (``jobs`` or ``cases``) of
+    ``limit``, holding ``held`` and asking ``asked`` more (the API answers 429)."""
+
+    SETTINGS = {"jobs": "UKC_QUOTA_JOBS", "cases": "UKC_QUOTA_CASES"}
+
+    def __init__(self, quota: str, tenant: str, limit: int, held: int, asked: int):
+        self.quota, self.tenant, self.limit, self.held, self.asked = \
+            quota, tenant, limit, held, asked
+        what = "queued or running jobs" if quota == "jobs" else \
+            "cases in queued or running jobs"
+        super().__init__(
+            f"job quota exceeded: tenant {tenant!r} holds {held} {what}, and {asked} more "
+            f"would exceed its quota of {limit} ({self.SETTINGS[quota]}); wait for its jobs "
+            "to finish, or cancel some")
+
+
 def submit_job(engine, queue, kind: str, payload: dict, api_key_id: str | None = None,
                max_attempts: int = 3, request_hash: str | None = None,
-               result_ref: str | None = None, tenant: str = DEFAULT_TENANT,
-               cases: int = 0) -> dict:
+               result_ref: str | None = None, tenant: str = DEFAULT_TENANT, cases: int = 0,
+               quota: Quota | None = None) -> dict:
     """Store a queued job of ``tenant`` and put its id on the queue.  Returns ``job_out`` of it.
 
     The job is stored in one transaction (``result_ref``: ``{id}`` stands for its id), then
     enqueued.  A database failure raises (nothing stored); a queue failure does not: the job
     stays stored, marked never enqueued, and the workers' sweep enqueues it once the queue is
-    back (its ``message`` says so).  ``cases``: how many cases the job computes.
+    back (its ``message`` says so).  With a ``quota``, the tenant's queued and running jobs
+    and cases are counted in the same transaction, serialised per tenant, and
+    :class:`QuotaExceeded` is raised (nothing stored) when this job of ``cases`` cases would
+    exceed it.
     """
     if kind not in TASKS:
         raise ValueError(f"unknown job kind {kind!r}")
-    with session_scope(engine) as session:
+    bind = engine if quota is None else engine.execution_options(sqlite_immediate=True)
+    with session_scope(bind) as session:
+        if quota is not None:
+            repository.lock_tenant(session, tenant)
+            quota.check(tenant, *repository.tenant_load(session, tenant), cases)
         job = repository.create_job(session, kind, payload, api_key_id=api_key_id,
                                     max_attempts=max_attempts, request_hash=request_hash,
                                     result_ref=result_ref, tenant=tenant, cases=cases)

@@ -32,5 +32,5 @@ ERROR_RESPONSES = {
                          (404, "No such stored object."), (413, "Request body too large."),
                          (422, "Invalid or physically impossible request: the field and the "
                                "reason."),
-                         (429, "Rate limit exceeded (see Retry-After)."))
+                         (429, "Rate limit or job quota exceeded (see Retry-After)."))
 }

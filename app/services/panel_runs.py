@@ -17,7 +17,7 @@ import numpy as np
 
 from app.db import repository
 from app.db.engine import session_scope
-from app.jobs.service import job_out, submit_job
+from app.jobs.service import Quota, job_out, submit_job
 from app.models import DEFAULT_TENANT, Job
 from app.schemas.panel_run import PanelEncounterRequest, PanelWavesRequest
 from app.schemas.ship import HullSpec
@@ -116,12 +116,14 @@ def panel_run_cases(request) -> int:
 
 def submit_panel_run(engine, queue, request, api_key_id: str | None,
                      max_attempts: int = 3, tenant: str = DEFAULT_TENANT,
-                     ships_of: str | None = None) -> tuple[dict, bool]:
+                     ships_of: str | None = None,
+                     quota: Quota | None = None) -> tuple[dict, bool]:
     """Queue ``request`` for ``tenant`` (or find the identical run of that tenant): the job as
     the API shows it, and whether it was found rather than queued.  An identical run that
     another tenant has finished is copied into a done job of ``tenant`` (the physics is
     shared, the job is not).  Stored ships are those of
-    ``ships_of`` (``None``: any tenant's)."""
+    ``ships_of`` (``None``: any tenant's); ``quota`` as in :func:`app.jobs.service.submit_job`
+    (an identical run found is not counted again)."""
     with session_scope(engine) as session:
         if request.problem == "waves":
             resolved = _resolve_wave_ships(request, session, tenant=ships_of)
@@ -149,7 +151,7 @@ def submit_panel_run(engine, queue, request, api_key_id: str | None,
     job = submit_job(engine, queue, JOB_KIND, payload, api_key_id=api_key_id,
                      max_attempts=max_attempts, request_hash=key,
                      result_ref="/v1/panel-runs/{id}", tenant=tenant,
-                     cases=panel_run_cases(resolved))
+                     cases=panel_run_cases(resolved), quota=quota)
     return job, False
 
 

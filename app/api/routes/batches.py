@@ -13,7 +13,7 @@ from app.api.responses import json_response
 from app.db import repository
 from app.jobs import batch_tasks  # noqa: F401 - registers the batch task
 from app.jobs.queue import get_queue
-from app.jobs.service import job_out, submit_job
+from app.jobs.service import Quota, job_out, submit_job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.batch import BatchOut, BatchSubmittedOut
 from app.schemas.encounter import ENCOUNTER_EXAMPLE
@@ -151,7 +151,8 @@ def _submit(request: Request, body: bytes, media: str, charset: str | None,
     queue = getattr(state, "queue", None) or get_queue(settings)
     job = submit_job(state.engine, queue, "batch", batch.payload(), api_key_id=principal.key_id,
                      max_attempts=settings.job_max_attempts, result_ref="/v1/batches/{id}",
-                     tenant=principal.tenant, cases=len(batch.cases))
+                     tenant=principal.tenant, cases=len(batch.cases),
+                     quota=Quota.of(settings))
     return {**job, "cases": batch.total,
             "valid_cases": len(batch.cases), "invalid_rows": batch.invalid_rows}
 

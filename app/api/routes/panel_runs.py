@@ -14,6 +14,7 @@ from app.api.responses import json_response
 from app.db import repository
 from app.jobs import panel_tasks  # noqa: F401 - registers the panel_run task
 from app.jobs.queue import get_queue
+from app.jobs.service import Quota
 from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.panel_run import (
@@ -83,7 +84,7 @@ async def post_panel_run(
     job, cached = await run_in_threadpool(
         submit_panel_run, state.engine, queue, body, principal.key_id,
         settings.job_max_attempts, tenant=principal.tenant,
-        ships_of=principal.visible_tenant)
+        ships_of=principal.visible_tenant, quota=Quota.of(settings))
     answer = {**job, "problem": body.problem, "cached": cached, "result": None}
     response = json_response(answer, status_code=202)
     response.headers["Location"] = job["result_ref"] or f"/v1/panel-runs/{job['id']}"
