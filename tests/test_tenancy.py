@@ -312,3 +312,38 @@ def test_api_keys_setting_takes_a_tenant_and_stays_compatible():
     for bad in ("k1:root", "k1:read:no spaces", ":read", "k1:read:", "k1"):
         with pytest.raises(ValueError, match="key:scope or key:scope:tenant"):
             parse_api_keys(bad)
+
+
+def test_ukc_keys_create_gives_a_key_of_a_tenant(database_url, tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("UKC_")}
+    env["UKC_DATABASE_URL"] = database_url
+
+    def ukc(*args):
+        return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True,
+                              text=True, timeout=600, cwd=tmp_path, env=env)  # hang guard
+
+    assert ukc("db", "upgrade").returncode == 0
+    made = ukc("keys", "create", "acme ops", "--scope", "compute", "--tenant", "acme")
+    assert made.returncode == 0, made.stderr
+    plaintext = made.stdout.strip()
+    assert plaintext.startswith("ukc_") and "tenant acme" in made.stderr
+    listed = ukc("keys", "list")
+    assert listed.returncode == 0 and "compute  acme  acme ops" in listed.stdout
+    bad = ukc("keys", "create", "x", "--tenant", "no spaces")
+    assert bad.returncode == 2 and bad.stderr.startswith("error: tenant must be")
+    # the key works on the service, for its tenant only
+    api = make_client(database_url, tmp_path, log_level="warning")
+    ship = api.post("/v1/ships", headers=key(plaintext), json={
+        "name": "MV Acme", "hull": {"library": "wigley"}})
+    assert ship.status_code == 201
+    from app.db.engine import session_scope
+
+    with session_scope(api.app.state.engine) as session:
+        _, other = repository.create_api_key(session, "bravo", "read", tenant="bravo")
+    api.app.state.keys_exist.invalidate()
+    assert api.get(f"/v1/ships/{ship.json()['id']}", headers=key(other)).status_code == 404
+    assert api.get(f"/v1/ships/{ship.json()['id']}", headers=key(plaintext)).status_code == 200
