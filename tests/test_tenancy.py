@@ -166,6 +166,32 @@ def test_the_solve_cache_is_shared_and_a_cached_answer_joins_the_askers_list(api
     assert api.get(path, headers=key("adm")).json()["total"] == 1
 
 
+def test_concurrent_cache_hits_of_new_tenants_are_all_answered_and_recorded_once(api):
+    body = encounter(68.0)
+    assert api.post("/v1/encounters", headers=key("ca"), json=body).status_code == 201
+    start = threading.Barrier(6)
+    answers: list[int] = []
+
+    def ask(name: str) -> None:
+        start.wait(60)  # a hang guard
+        answers.append(api.post("/v1/encounters", headers=key(name), json=body).status_code)
+
+    threads = [threading.Thread(target=ask, args=(name,)) for name in ("cb", "adm") * 3]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(120)
+    assert answers == [200] * 6
+    engine = make_engine(api.app.state.settings.resolved_database_url)
+    try:
+        with engine.connect() as connection:
+            pairs = connection.execute(text(
+                "SELECT tenant FROM encounter_owners ORDER BY tenant")).scalars().all()
+    finally:
+        engine.dispose()
+    assert pairs == ["acme", "bravo", "default"]
+
+
 def test_a_stored_ship_is_usable_by_id_only_by_its_tenant_or_an_admin(api):
     ship_id = api.post("/v1/ships", headers=key("ca"), json={
         "name": "MV Acme", "hull": {"library": "wigley"}}).json()["id"]

@@ -169,21 +169,32 @@ def store_encounter(session: Session, request_hash: str, request: dict[str, Any]
 
 
 def _own(session: Session, model, key: str, row_id: str, tenant: str) -> bool:
-    """Record ``tenant`` as an owner of ``row_id`` in the owner table ``model`` (race-safe:
-    a pair stored meanwhile by another session is kept); whether this call added it."""
-    check_tenant(tenant)
+    """Record ``tenant`` as an owner of ``row_id`` in the owner table ``model``; whether this
+    call added the pair.  Insert first, as :func:`store_encounter` (on SQLite the write lock is
+    taken before anything is read); a pair stored before is kept."""
     owned = select(model).where(getattr(model, key) == row_id, model.tenant == tenant)
-    if session.scalar(owned) is not None:
-        return False
-    _, created = _insert_once(session, model(**{key: row_id}, tenant=tenant),
+    _, created = _insert_once(session, model(**{key: row_id}, tenant=check_tenant(tenant)),
                               lambda: session.scalar(owned))
     return created
 
 
+def _owns(session: Session, model, key: str, row_id: str, tenant: str) -> bool:
+    return session.scalar(select(func.count()).select_from(model).where(
+        getattr(model, key) == row_id, model.tenant == tenant)) > 0
+
+
 def own_encounter(session: Session, encounter_id: str, tenant: str) -> bool:
     """Record that ``tenant`` asked for the stored encounter ``encounter_id`` (it then appears
-    in that tenant's list); whether the pair is new."""
+    in that tenant's list); whether the pair is new.  Best called first in its transaction
+    (see :func:`owns_encounter`)."""
     return _own(session, EncounterOwner, "encounter_id", encounter_id, tenant)
+
+
+def owns_encounter(session: Session, encounter_id: str, tenant: str) -> bool:
+    """Whether ``tenant`` asked for the stored encounter ``encounter_id`` before (a read: a
+    cache hit checks it and calls :func:`own_encounter`, in a transaction of its own, only
+    when not)."""
+    return _owns(session, EncounterOwner, "encounter_id", encounter_id, tenant)
 
 
 def _owned_by(model, key: str, column, tenant: str | None) -> list[ColumnElement[bool]]:
@@ -261,6 +272,11 @@ def own_ukc_check(session: Session, ukc_check_id: str, tenant: str) -> bool:
     """Record that ``tenant`` asked for the stored check or transit ``ukc_check_id``; whether
     the pair is new."""
     return _own(session, UkcCheckOwner, "ukc_check_id", ukc_check_id, tenant)
+
+
+def owns_ukc_check(session: Session, ukc_check_id: str, tenant: str) -> bool:
+    """Whether ``tenant`` asked for the stored check or transit ``ukc_check_id`` before."""
+    return _owns(session, UkcCheckOwner, "ukc_check_id", ukc_check_id, tenant)
 
 
 def get_ukc_check(session: Session, id: str, kind: str | None = None,

@@ -29,6 +29,22 @@ def personalised(stored: dict, encounter_id: str, cached: bool,
     return answer
 
 
+def _lookup(session, key: str, tenant: str):
+    """The stored encounter of ``key`` (or ``None``) and whether ``tenant`` asked for it
+    before."""
+    row = repository.find_encounter(session, key)
+    return row, row is not None and repository.owns_encounter(session, row.id, tenant)
+
+
+def _served(session_factory, row, owned: bool, tenant: str, resolved) -> dict:
+    """The cached answer of ``row``; ``tenant`` recorded as an asker first when it is its first
+    time (after the reading transaction, in one of its own opened by the write)."""
+    if not owned:
+        with session_factory() as writer:
+            repository.own_encounter(writer, row.id, tenant)
+    return personalised(row.result, row.id, True, resolved)
+
+
 def encounter_through_cache(session_factory, request: EncounterRequest,
                             api_key_id: str | None = None, job_id: str | None = None,
                             on_solve=None, tenant: str = DEFAULT_TENANT,
@@ -55,17 +71,15 @@ def encounter_through_cache(session_factory, request: EncounterRequest,
         resolved = resolve_stored_ships(request, session, tenant=ships_of)
         canonical = canonical_encounter(resolved)
         key = request_hash(canonical)
-        row = repository.find_encounter(session, key)
-        if row is not None:
-            repository.own_encounter(session, row.id, tenant)
-            return personalised(row.result, row.id, True, resolved), False
+        row, owned = _lookup(session, key, tenant)
+    if row is not None:
+        return _served(session_factory, row, owned, tenant, resolved), False
     with FLIGHTS.claim(key) as leader:
         if not leader:
             with session_factory() as session:
-                row = repository.find_encounter(session, key)
-                if row is not None:
-                    repository.own_encounter(session, row.id, tenant)
-                    return personalised(row.result, row.id, True, resolved), False
+                row, owned = _lookup(session, key, tenant)
+            if row is not None:
+                return _served(session_factory, row, owned, tenant, resolved), False
         start = time.perf_counter()
         answer = solve_encounter(resolved).model_dump()
         if on_solve is not None:

@@ -216,10 +216,13 @@ def through_cache(session_factory, request, kind: str, canonical, compute,
         resolved = resolve_stored_ships(request, session, fields=fields, tenant=ships_of)
         key = request_hash(canonical(resolved))
         row = repository.find_ukc_check(session, key)
-        if row is not None:
-            repository.own_ukc_check(session, row.id, tenant)
-            return {**row.result, "id": row.id, "cached": True,
-                    "ship_name": request.ship.name}, False
+        owned = row is None or repository.owns_ukc_check(session, row.id, tenant)
+    if row is not None:
+        if not owned:  # in a transaction of its own, opened by the write
+            with session_factory() as writer:
+                repository.own_ukc_check(writer, row.id, tenant)
+        return {**row.result, "id": row.id, "cached": True,
+                "ship_name": request.ship.name}, False
     answer = compute(resolved)
     with session_factory() as session:
         row, created = repository.store_ukc_check(
