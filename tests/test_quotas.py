@@ -91,6 +91,13 @@ def test_the_quota_holds_for_concurrent_submissions_to_two_services(database_url
     assert apis[0].get("/v1/jobs", headers=key("ra")).json()["total"] == 3
 
 
+def test_the_default_quotas_are_generous():
+    from app.core.config import Settings
+
+    defaults = Settings()
+    assert (defaults.quota_jobs, defaults.quota_cases) == (20, 20_000)
+
+
 @pytest.mark.parametrize("value", [-1, "many"])
 def test_quota_settings_are_checked(value):
     from pydantic import ValidationError
