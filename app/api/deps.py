@@ -60,15 +60,15 @@ def parse_api_keys(text: str) -> dict[str, tuple[str, str | None]]:
     """
     keys: dict[str, tuple[str, str | None]] = {}
     for item in filter(None, (part.strip() for part in text.split(","))):
-        key, _, scope = item.rpartition(":")
-        tenant = None
-        if key and scope not in SCOPE_RANK:
-            key, _, scope_tenant = key.rpartition(":")
-            scope, tenant = scope_tenant, item.rpartition(":")[2]
+        key, _, last = item.rpartition(":")
+        scope, tenant = last, None
+        if key and last not in SCOPE_RANK:  # key:scope:tenant
+            key, _, scope = key.rpartition(":")
+            tenant = last
             try:
                 check_tenant(tenant)
             except ValueError:
-                scope = ""
+                scope = ""  # refused below
         if not key or scope not in SCOPE_RANK:
             raise ValueError(f"UKC_API_KEYS entry {item[:4]}... must be key:scope or "
                              "key:scope:tenant with scope read, compute or admin and a tenant "
