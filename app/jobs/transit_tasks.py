@@ -22,4 +22,4 @@ def transit_task(ctx: JobContext) -> dict:
     ``cached``)."""
     ctx.progress(0.0, "building the route and the water level")
     return run_transit_job(ctx.payload, ctx.session, ctx.job_id, ctx.api_key_id,
-                           progress=ctx.progress)
+                           progress=ctx.progress, tenant=ctx.tenant)

@@ -13,6 +13,7 @@ import numpy as np
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.service import job_out, submit_job
+from app.models import DEFAULT_TENANT
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
 from app.services.canonical import canonical_hull, rounded
@@ -264,15 +265,18 @@ def canonical_transit(request: TransitRequest) -> dict:
 
 
 def transit_through_cache(session_factory, request: TransitRequest,
-                          api_key_id: str | None = None) -> tuple[dict, bool]:
+                          api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
+                          ships_of: str | None = None) -> tuple[dict, bool]:
     """``POST /v1/transits`` through the cache (:func:`app.services.ukc.through_cache`)."""
     return through_cache(session_factory, request, "transit", canonical_transit,
-                         compute_transit, ("ship",), api_key_id)
+                         compute_transit, ("ship",), api_key_id, tenant=tenant,
+                         ships_of=ships_of)
 
 
 def post_transit(engine, queue, request: TransitRequest, mode: str = "auto",
                  inline_max_work: float = 500.0, api_key_id: str | None = None,
-                 max_attempts: int = 3) -> tuple[dict, int]:
+                 max_attempts: int = 3, tenant: str = DEFAULT_TENANT,
+                 ships_of: str | None = None, quota=None) -> tuple[dict, int]:
     """``POST /v1/transits``: the answer and its HTTP status, or the job and 202.
 
     A transit stored before is served from the cache (200).  Otherwise it is computed here
@@ -282,24 +286,28 @@ def post_transit(engine, queue, request: TransitRequest, mode: str = "auto",
     and queued as a job of kind ``transit`` (202; an identical transit queued or running is
     answered with its job, ``cached: true``).  The job stores its answer where an inline one
     is stored, under the job's id, so ``GET /v1/transits/{job id}`` serves it once done.
+    ``tenant`` owns the answer or the job; stored ships are those of ``ships_of``; ``quota``
+    (``app.jobs.service.Quota``) bounds the tenant's queued jobs.
     """
     factory = lambda: session_scope(engine)  # noqa: E731
-    resolved, key, answer = cached_answer(factory, request, canonical_transit, ("ship",))
+    resolved, key, answer = cached_answer(factory, request, canonical_transit, ("ship",),
+                                          tenant=tenant, ships_of=ships_of)
     if answer is not None:
         return answer, 200
     if mode == "inline" or (mode == "auto" and estimated_work(resolved) <= inline_max_work):
         answer, created = store_answer(factory, key, "transit", request, resolved,
-                                       compute_transit(resolved), api_key_id=api_key_id)
+                                       compute_transit(resolved), api_key_id=api_key_id,
+                                       tenant=tenant)
         return answer, 201 if created else 200
     check_transit(resolved)
     with factory() as session:
-        existing = repository.find_live_job(session, JOB_KIND, key)
+        existing = repository.find_live_job(session, JOB_KIND, key, tenant=tenant)
         if existing is not None and existing.status != "done":
             return {**job_out(existing), "cached": True}, 202
     job = submit_job(engine, queue, JOB_KIND, {"request": resolved.model_dump(
         mode="json", by_alias=True, exclude_none=True), "request_hash": key},
         api_key_id=api_key_id, max_attempts=max_attempts, request_hash=key,
-        result_ref=RESULT_REF)
+        result_ref=RESULT_REF, tenant=tenant, cases=len(request.route.points), quota=quota)
     return {**job, "cached": False}, 202
 
 
@@ -318,10 +326,11 @@ def check_transit(request: TransitRequest) -> None:
 
 
 def run_transit_job(payload: dict, session_factory, job_id: str, api_key_id: str | None,
-                    progress=None) -> dict:
+                    progress=None, tenant: str = DEFAULT_TENANT) -> dict:
     """The ``transit`` job: compute the queued request and store it under the job's id (or
     find it stored already, by an earlier attempt or an identical inline request).  Returns
-    the job's result document: ``transit_id``, ``verdict`` and whether it was ``cached``."""
+    the job's result document: ``transit_id``, ``verdict`` and whether it was ``cached``;
+    the answer is owned by the job's ``tenant``."""
     import json
 
     request = TransitRequest.model_validate_json(json.dumps(payload["request"]))
@@ -329,10 +338,12 @@ def run_transit_job(payload: dict, session_factory, job_id: str, api_key_id: str
     with session_factory() as session:
         row = repository.find_ukc_check(session, key)
         if row is not None:
+            repository.own_ukc_check(session, row.id, tenant)
             return {"transit_id": row.id, "verdict": row.verdict, "cached": True}
     answer = compute_transit(request, progress=progress)
     stored, created = store_answer(session_factory, key, "transit", request, request, answer,
-                                   api_key_id=api_key_id, job_id=job_id, result_id=job_id)
+                                   api_key_id=api_key_id, job_id=job_id, result_id=job_id,
+                                   tenant=tenant)
     return {"transit_id": stored["id"], "verdict": stored["verdict"], "cached": not created}
 
 
@@ -344,8 +355,9 @@ class TransitPending(Exception):
         self.job = job
 
 
-def stored_transit(session, transit_id: str) -> dict:
-    """A stored transit by id -- its own, or the id of the job that computes it.
+def stored_transit(session, transit_id: str, tenant: str | None = None) -> dict:
+    """A stored transit by id -- its own, or the id of the job that computes it (of
+    ``tenant`` when given).
 
     Raises
     ------
@@ -355,19 +367,20 @@ def stored_transit(session, transit_id: str) -> dict:
         The job is queued or running, failed or was cancelled.
     """
     try:
-        return stored_result(session, transit_id, "transit")
+        return stored_result(session, transit_id, "transit", tenant)
     except NotFound:
-        job = repository.get_job(session, transit_id)
+        job = repository.get_job(session, transit_id, tenant=tenant, with_result=True)
         if job is None or job.kind != JOB_KIND:
             raise
         result = job.result if job.status == "done" else None
         if result and result.get("transit_id") and result["transit_id"] != transit_id:
-            return stored_result(session, result["transit_id"], "transit")
+            return stored_result(session, result["transit_id"], "transit", tenant)
         raise TransitPending(job_out(job)) from None
 
 
-def list_transits(session, limit: int, offset: int, ship: str | None) -> dict:
-    return list_results(session, "transit", limit, offset, ship)
+def list_transits(session, limit: int, offset: int, ship: str | None,
+                  tenant: str | None = None) -> dict:
+    return list_results(session, "transit", limit, offset, ship, tenant=tenant)
 
 
 def transit_csv(answer: dict) -> str:

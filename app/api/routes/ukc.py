@@ -13,6 +13,7 @@ from app.api.routes.metrics import count_cache
 from app.db.engine import session_scope
 from app.jobs import transit_tasks  # noqa: F401 - registers the transit task
 from app.jobs.queue import get_queue
+from app.jobs.service import Quota
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.transit import TransitJobOut, TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
@@ -39,7 +40,9 @@ def post_ukc_check(body: UkcCheckRequest, request: Request,
                    principal: Annotated[Principal, Depends(require_scope("compute"))]):
     engine = request.app.state.engine
     answer, created = check_through_cache(lambda: session_scope(engine), body,
-                                          api_key_id=principal.key_id)
+                                          api_key_id=principal.key_id,
+                                          tenant=principal.tenant,
+                                          ships_of=principal.visible_tenant)
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
 
@@ -50,21 +53,23 @@ def get_policy_presets() -> dict:
     return {"items": policy_presets()}
 
 
-@router.get("/ukc-checks", summary="Stored UKC checks, newest first",
-            dependencies=[Depends(require_scope("read"))])
+@router.get("/ukc-checks", summary="Stored UKC checks the key's tenant asked for (admin: every "
+            "one), newest first")
 def get_ukc_checks(session: Annotated[Session, Depends(get_session)],
+                   principal: Annotated[Principal, Depends(require_scope("read"))],
                    limit: Annotated[int, Query(ge=1, le=500)] = 50,
                    offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                    ship: Annotated[str | None, Query(max_length=200)] = None,
                    verdict: Literal["go", "no_go"] | None = None) -> dict:
-    return list_checks(session, limit, offset, ship, verdict)
+    return list_checks(session, limit, offset, ship, verdict, principal.visible_tenant)
 
 
 @router.get("/ukc-checks/{check_id}", response_model=UkcCheckResponse,
-            summary="A stored UKC check", dependencies=[Depends(require_scope("read"))])
-def get_ukc_check(check_id: str, session: Annotated[Session, Depends(get_session)]):
+            summary="A stored UKC check (404 for one the key's tenant did not ask for)")
+def get_ukc_check(check_id: str, session: Annotated[Session, Depends(get_session)],
+                  principal: Annotated[Principal, Depends(require_scope("read"))]):
     try:
-        return json_response(stored_check(session, check_id))
+        return json_response(stored_check(session, check_id, principal.visible_tenant))
     except NotFound as exc:
         raise HTTPException(404, detail=[{"field": "check_id", "reason": str(exc),
                                           "type": "not_found"}]) from exc
@@ -104,7 +109,8 @@ async def post_transit_route(
     answer, status = await run_in_threadpool(
         post_transit, state.engine, queue, body, mode=mode,
         inline_max_work=settings.transit_inline_max_work, api_key_id=principal.key_id,
-        max_attempts=settings.job_max_attempts)
+        max_attempts=settings.job_max_attempts, tenant=principal.tenant,
+        ships_of=principal.visible_tenant, quota=Quota.of(settings))
     if status == 202:
         response = json_response(answer, status_code=202)
         response.headers["Location"] = f"/v1/transits/{answer['id']}"
@@ -113,18 +119,19 @@ async def post_transit_route(
     return json_response(answer, status_code=status)
 
 
-@router.get("/transits", summary="Stored transits, newest first",
-            dependencies=[Depends(require_scope("read"))])
+@router.get("/transits", summary="Stored transits the key's tenant asked for (admin: every "
+            "one), newest first")
 def get_transits(session: Annotated[Session, Depends(get_session)],
+                 principal: Annotated[Principal, Depends(require_scope("read"))],
                  limit: Annotated[int, Query(ge=1, le=500)] = 50,
                  offset: Annotated[int, Query(ge=0, le=1_000_000_000)] = 0,
                  ship: Annotated[str | None, Query(max_length=200)] = None) -> dict:
-    return list_transits(session, limit, offset, ship)
+    return list_transits(session, limit, offset, ship, principal.visible_tenant)
 
 
-def _stored_transit(session, transit_id: str) -> dict:
+def _stored_transit(session, transit_id: str, principal: Principal) -> dict:
     try:
-        return stored_transit(session, transit_id)
+        return stored_transit(session, transit_id, principal.visible_tenant)
     except NotFound as exc:
         raise HTTPException(404, detail=[{"field": "transit_id", "reason": str(exc),
                                           "type": "not_found"}]) from exc
@@ -155,15 +162,15 @@ def _not_ready(pending: TransitPending) -> HTTPException:
                              "model": TransitJobOut},
                        409: {"model": ErrorResponse,
                              "description": "The transit's job is not done, failed or was "
-                                            "cancelled."}},
-            dependencies=[Depends(require_scope("read"))])
+                                            "cancelled."}})
 def get_transit(transit_id: str, request: Request,
                 session: Annotated[Session, Depends(get_session)],
+                principal: Annotated[Principal, Depends(require_scope("read"))],
                 format: Annotated[Literal["json", "csv"] | None, Query()] = None):
     wants_csv = format == "csv" or (format is None
                                     and "text/csv" in request.headers.get("accept", ""))
     try:
-        answer = _stored_transit(session, transit_id)
+        answer = _stored_transit(session, transit_id, principal)
     except TransitPending as pending:
         if wants_csv or pending.job["status"] not in ("queued", "running"):
             raise _not_ready(pending) from None
@@ -178,12 +185,12 @@ def get_transit(transit_id: str, request: Request,
 
 @router.get("/transits/{transit_id}/plot.{fmt}",
             summary="UKC along the route (allowances stacked) and the window over time",
-            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}},
-            dependencies=[Depends(require_scope("read"))])
+            responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}}})
 def plot_transit(transit_id: str, fmt: Literal["png", "svg"],
-                 session: Annotated[Session, Depends(get_session)]):
+                 session: Annotated[Session, Depends(get_session)],
+                 principal: Annotated[Principal, Depends(require_scope("read"))]):
     try:
-        answer = _stored_transit(session, transit_id)
+        answer = _stored_transit(session, transit_id, principal)
     except TransitPending as pending:
         raise _not_ready(pending) from None
     return Response(render(transit_figure(answer), fmt), media_type=FORMATS[fmt])
