@@ -1,6 +1,6 @@
 """Benchmark: a whole 3-D panel encounter (run by hand: `python bench/bench_panel_encounter.py`).
 
-The paper's sample case (seed 000: two containerships of Table 1, 15 m deep, 200 m apart,
+The paper's sample case (Gourlay 2009: two containerships of Table 1, 15 m deep, 200 m apart,
 head-on at 15 kn), each hull of about 1,500 panels (``--length`` x ``--girth`` x 2), 100
 positions.  Prints the time to build and factorise each hull's own block (once), the time per
 position (two cross blocks and the block Gauss-Seidel solve), what one full dense solve of

@@ -1,12 +1,13 @@
-"""Benchmark: two ships advancing in waves, of the seed paper's size (run by hand).
+"""Benchmark: two ships advancing in waves, of the size of Yuan, Incecik & Day's (2014) cases
+(run by hand).
 
 ``python bench/bench_panel_forward.py [panels_per_wavelength] [n_length] [n_girth]
 [kelvin_panels] [formulation]``
 
-Seed 001's Model 1 (:data:`solver.panel.cases.WAVE_CASES`, ``yuan_model1_supply_frigate``):
-the supply ship and the frigate side by side, 52.7 m apart, 6.18 m/s (Fn 0.15), head seas,
-deep water, one wavelength (lambda / L_a = 1).  The paper ran 378 + 414 body, 5400
-free-surface and 2432 control-surface panels (8624 in all).  Prints the panel counts, the
+Yuan, Incecik & Day's (2014) Model 1 (:data:`solver.panel.cases.WAVE_CASES`,
+``yuan_model1_supply_frigate``): the supply ship and the frigate side by side, 52.7 m apart, 6.18
+m/s (Fn 0.15), head seas, deep water, one wavelength (lambda / L_a = 1).  The paper ran 378 + 414
+body, 5400 free-surface and 2432 control-surface panels (8624 in all).  Prints the panel counts, the
 memory the solver's guard estimates and the peak resident memory, and where the time goes:
 influence matrices (once per mesh), the upwind operators and ``S_F D_x``, ``S_F D_xx`` (once per
 mesh), and the per-frequency system (form, factorise, solve the 12 radiation problems and the

@@ -6,7 +6,7 @@ For Wigley-hull meshes of about 1,000 to 8,000 panels, prints per size:
 - ``S+dn``: assembly of the potential and normal-velocity matrices (the source formulation:
   two n x n matrices), unbounded fluid;
 - ``+dip``: the same plus the dipole matrix (the direct formulation: three matrices);
-- ``+bed``: ``S+dn`` with the seabed image of seed 001 eq 39 (twice the pairs);
+- ``+bed``: ``S+dn`` with the seabed image of Yuan, Incecik & Day 2014 eq 39 (twice the pairs);
 - ``solve``: ``numpy.linalg.solve`` of the real n x n system with 6 right-hand sides (one per
   rigid-body mode), and ``csolve`` of a complex one (the per-frequency system of the later
   free-surface problems), the floor any per-frequency cost is measured against;

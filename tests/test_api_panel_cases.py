@@ -1,5 +1,6 @@
-"""``/v1/panel-cases``: seed 001's two bundled model pairs and the panel-run bodies that rerun
-them (no panel solve here: the produced bodies are validated and submitted, not run)."""
+"""``/v1/panel-cases``: Yuan, Incecik & Day's (2014) two bundled model pairs and the panel-run
+bodies that rerun them (no panel solve here: the produced bodies are validated and submitted, not
+run)."""
 
 import math
 

@@ -1,7 +1,7 @@
 """Hull forms generated from principal particulars (solver.hull.particulars).
 
 Oracles:
-- Gourlay's two sample ships (seed 000, Tables 1 and 3): a containership (S-175 scaled by 1.268)
+- Gourlay's (2009) two sample ships (Tables 1 and 3): a containership (S-175 scaled by 1.268)
   and a bulk carrier (JSRI 1704B), each with its displacement, LCB, LCF and submerged extremities;
   their block coefficients are checked against the published S-175 value (ITTC 1987: 0.572).
 - The Series 60 parents (Todd 1963, DTMB report 1712; the section-area ratios and design

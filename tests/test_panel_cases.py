@@ -1,4 +1,5 @@
-"""The bundled seed 001 section 5 hulls and wave cases against the paper's Tables 1-3."""
+"""The bundled Yuan, Incecik & Day 2014 section 5 hulls and wave cases against the paper's
+Tables 1-3."""
 
 import dataclasses
 import math
@@ -23,8 +24,8 @@ from solver.panel.mesh import RIGID_BODY_DOFS, hull_mesh
 G = 9.80665
 SEA, FRESH = 1025.0, 1000.0
 
-# Tables 1 and 2 of seed 001, typed in from the paper: Lpp, B, T, displacement (t), C_B, C_WP,
-# X_G, Z_G, r44, r55, r66.
+# Tables 1 and 2 of Yuan, Incecik & Day 2014, typed in from the paper: Lpp, B, T, displacement (t),
+# C_B, C_WP, X_G, Z_G, r44, r55, r66.
 TABLE = {
     "yuan_supply_ship": (180.0, 30.633, 8.5, 28223.3, 0.588, None, -1.688, 3.925,
                          8.047, 45.0, 45.0),
@@ -79,7 +80,7 @@ def test_library_hull_reproduces_its_table(name):
         assert h.waterplane_coefficient == pytest.approx(cwp, abs=1e-6)
     assert (h.lcb_m - (0.5 * lpp + x_g)) / lpp == pytest.approx(0.0, abs=1e-6)  # LCB = LCG
     entry = HULL_LIBRARY[name]
-    assert "not public" in entry.description and "seed 001" in entry.source
+    assert "not public" in entry.description and "Yuan, Incecik & Day (2014)" in entry.source
 
 
 @pytest.mark.parametrize("name, tolerance", [("yuan_supply_ship", 1e-3), ("yuan_frigate", 1e-3),

@@ -2,7 +2,7 @@
 
 Oracles: the direct image sum of the Green function (module notes of solver.panel.layer),
 finite differences of the potential, Tuck's slender-body squat (solver.squat, itself tested
-against closed forms) and the slender-body encounter (seed 000) where the far-field theory
+against closed forms) and the slender-body encounter (Gourlay 2009) where the far-field theory
 holds; symmetries of identical ships.
 """
 
@@ -277,8 +277,8 @@ def test_full_hull_departs_as_the_keel_gap_narrows():
 
 def test_overtaking_difference_is_the_physics_superposition_leaves_out(wigley):
     """Overtaking at 1 L (speeds U and U/2): the faster ship's 3-D excursion is 32 % above the
-    slender-body one (measured; +25 % at 2 L, +24 % at 3 L).  Taking out what seed 000's linear
-    superposition leaves out -- the quadratic Bernoulli term (with the cross term of the two
+    slender-body one (measured; +25 % at 2 L, +24 % at 3 L).  Taking out what Gourlay's (2009)
+    linear superposition leaves out -- the quadratic Bernoulli term (with the cross term of the two
     flows) and each hull's flow around the other (``mutual``) -- the two agree within 5 %
     (measured 4.6 % and 4.2 %): the difference is that physics, not an error."""
     water = Water(depth_m=1.5 * wigley.max_keel_depth_m)

@@ -1,4 +1,4 @@
-"""Forward speed in the Rankine panel method (seed 001 eq 8-9, 25-28, 40; issue 8).
+"""Forward speed in the Rankine panel method (Yuan, Incecik & Day 2014 eq 8-9, 25-28, 40; issue 8).
 
 What is measured against what:
 
@@ -262,12 +262,12 @@ overpredicted (2.30 against 1.28 measured at lambda/L = 1.25; 1.47 against 1.11 
 +13 % at 1.5, +2 % at 2.0).  At lambda/L = 1.25 (tau 1.13) it is 2.31, 2.16, 1.95 with 4, 8,
 12 panels per Kelvin wavelength, 1.98 with 20 and 14 per ring wave (12,718 panels), 2.25 with
 40 x 8 hull panels, 2.30 in a domain twice as wide, 2.57 with the Nakos condition, 1.96 / 2.19
-in the seed's raised-source formulation: never below 1.95.  The heave coefficients come close
-to the forced-heave measurement there (A33 36.1, B33 241 against about 33.5 and 245) but the
-pitch damping B55 stays 51-59 kg m^2/s against strip theory's 110.  Without eq 9's speed terms
+in Yuan, Incecik & Day's (2014) raised-source formulation: never below 1.95.  The heave coefficients
+come close to the forced-heave measurement there (A33 36.1, B33 241 against about 33.5 and 245) but
+the pitch damping B55 stays 51-59 kg m^2/s against strip theory's 110.  Without eq 9's speed terms
 (encounter frequency, m-terms, Tuck pressure) the same mesh gives 1.37 (strip theory 1.34):
 the overprediction comes with the uniform-stream free-surface condition of eq 9 (the steady
-disturbance neglected, seed 001 eq 1); the service warns above Fn 0.25
+disturbance neglected, Yuan, Incecik & Day 2014 eq 1); the service warns above Fn 0.25
 (app/services/panel_waves.py)."""
 
 
@@ -319,9 +319,9 @@ def test_wigley_at_fn_02_against_journee_and_strip_theory():
 
 
 def test_wigley_at_fn_02_the_seeds_raised_sources_agree_with_the_direct_formulation():
-    """Seed 001 s. 4's own scheme -- sources raised sqrt(area) above the free surface, phi_x
-    analytic, phi_xx by eq 40 -- against the direct formulation on the same hull and free
-    surface (Wigley III, Fn 0.2, lambda/L 1.5): heave 0.856 and 0.842 (measured 0.81), pitch
+    """Yuan, Incecik & Day's (2014) own scheme (s. 4) -- sources raised sqrt(area) above the free
+    surface, phi_x analytic, phi_xx by eq 40 -- against the direct formulation on the same hull and
+    free surface (Wigley III, Fn 0.2, lambda/L 1.5): heave 0.856 and 0.842 (measured 0.81), pitch
     1.182 and 1.175 k; at Fn 0.3 (tau 1.1, 12 panels per Kelvin wavelength) 1.96 and 1.95
     at lambda/L 1.25 (solver.panel.problems notes)."""
     results = {}
@@ -380,9 +380,9 @@ def _heave_hemisphere(tau, condition, margin=1.0, ppw=10, n=(8, 32)):
 
 
 def test_nakos_upstream_condition_fails_below_tau_quarter_and_agrees_above():
-    """Seed 001 s. 5.2.2 / figs 21-22: eq 43 diverges for tau < 0.25, and above about 0.35 the
-    two conditions give nearly the same forces.  Heaving hemisphere, ka = 1: at tau = 0.15
-    the heave damping with eq 43 falls from 1435 to 826 kg/s as the control surface moves from
+    """Yuan, Incecik & Day 2014 s. 5.2.2 / figs 21-22: eq 43 diverges for tau < 0.25, and above
+    about 0.35 the two conditions give nearly the same forces.  Heaving hemisphere, ka = 1: at tau =
+    0.15 the heave damping with eq 43 falls from 1435 to 826 kg/s as the control surface moves from
     one to two wavelengths out (the Doppler condition: 1677, 1608); at tau = 0.6 the two agree
     within 6 % of the largest coefficient (at tau = 0.4: 1 % two wavelengths out, 21 % one
     out)."""
@@ -400,9 +400,9 @@ def test_nakos_upstream_condition_fails_below_tau_quarter_and_agrees_above():
 
 
 def test_doppler_condition_reflects_less_than_sommerfeld_below_tau_quarter():
-    """Seed 001 figs 15-16 (tau < 0.25): the radiated waves of a heaving hemisphere at tau =
-    0.15, computed with the control surface one and 1.6 wavelengths out; in the inner region
-    both domains share, the Doppler-corrected condition changes the field by 9 % (rms), eq 27
+    """Yuan, Incecik & Day 2014 figs 15-16 (tau < 0.25): the radiated waves of a heaving hemisphere
+    at tau = 0.15, computed with the control surface one and 1.6 wavelengths out; in the inner
+    region both domains share, the Doppler-corrected condition changes the field by 9 % (rms), eq 27
     without the correction by 17 % (at tau = 0.2 with 8 panels per wavelength: 2.5 % and 8 %)."""
     change = {}
     for condition in ("doppler", "sommerfeld"):

@@ -1,5 +1,5 @@
-"""Rigid-body mass and restoring matrices, the coupled motion equations (seed 001 eq 35-36, 42),
-RAOs and the labelled wave dataset.
+"""Rigid-body mass and restoring matrices, the coupled motion equations (Yuan, Incecik & Day 2014
+eq 35-36, 42), RAOs and the labelled wave dataset.
 
 Oracles: closed forms (boxes, prisms and polygons; a single-DOF oscillator; the kinetic energy
 of a rigid body), and Capytaine 3.0 (its hydrostatics on the same mesh, and its RAO
@@ -448,7 +448,8 @@ def test_roll_damping_fraction_is_reproduced(capytaine_box):
 
 @pytest.fixture(scope="module")
 def capytaine_pair():
-    """Two boxes side by side (seed 001 section 5.2 kind), solved together by Capytaine."""
+    """Two boxes side by side (Yuan, Incecik & Day 2014 section 5.2 kind), solved together by
+    Capytaine."""
     cpt = pytest.importorskip("capytaine")
     mesh_a = box_mesh(2.0, 0.6, 0.3, 8, 3, 2, center_m=(0.0, 0.55), name="a")
     mesh_b = box_mesh(1.4, 0.4, 0.2, 6, 2, 1, center_m=(0.1, -0.45), name="b")

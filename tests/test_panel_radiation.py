@@ -1,4 +1,4 @@
-"""The Doppler-shifted radiation condition (seed 001 s. 2.3): eq 10-24 checks."""
+"""The Doppler-shifted radiation condition (Yuan, Incecik & Day 2014 s. 2.3): eq 10-24 checks."""
 
 import math
 
@@ -55,8 +55,8 @@ def test_eq_17_roots_solve_eq_16():
 
 
 def test_tau_0_2_waves_reach_everywhere_and_are_shorter_upstream():
-    # seed 001 fig 6: at tau = 0.2 every point is reached; k_s larger upstream; theta largest
-    # abeam and zero on the track.
+    # Yuan, Incecik & Day 2014 fig 6: at tau = 0.2 every point is reached; k_s larger upstream;
+    # theta largest abeam and zero on the track.
     speed = 3.0
     omega = 0.2 * G / speed
     alpha = np.linspace(0.0, np.pi, 181)
@@ -68,9 +68,9 @@ def test_tau_0_2_waves_reach_everywhere_and_are_shorter_upstream():
 
 
 def test_tau_above_quarter_has_a_quiescent_sector_ahead_that_widens_with_tau():
-    # seed 001 fig 7 and s. 2.3: for tau > 1/4 no scattered wave reaches the sector ahead of
-    # the critical point (eq 10-13 have no root there), and "the quiescent region expands as
-    # tau increases".
+    # Yuan, Incecik & Day 2014 fig 7 and s. 2.3: for tau > 1/4 no scattered wave reaches the sector
+    # ahead of the critical point (eq 10-13 have no root there), and "the quiescent region expands
+    # as tau increases".
     speed = 4.0
     alpha = np.linspace(0.0, np.pi, 3601)
     boundaries = []

@@ -1,5 +1,5 @@
-"""Zero-speed radiation and diffraction (seed 001 at u0 = 0): :mod:`solver.panel.freesurface`
-and :mod:`solver.panel.problems`.
+"""Zero-speed radiation and diffraction (Yuan, Incecik & Day 2014 at u0 = 0):
+:mod:`solver.panel.freesurface` and :mod:`solver.panel.problems`.
 
 Oracles
 -------
@@ -189,7 +189,8 @@ def test_convergence_with_body_panels():
 
 
 def test_source_formulation_of_the_seed():
-    """Seed 001's raised-source formulation: first-order body error, within 5 % here."""
+    """Yuan, Incecik & Day's (2014) raised-source formulation: first-order body error, within 5 %
+    here."""
     ka = 1.0
     sol = solve_wave_problems(hemisphere_mesh(1.0, 12, 48), [math.sqrt(ka * G)], [0.0], None,
                               rho=RHO, formulation="source")
@@ -223,7 +224,8 @@ def test_mccamy_fuchs_force_on_a_bottom_mounted_cylinder(cylinder):
 
 @pytest.mark.parametrize("condition", ["sommerfeld", "cylindrical"])
 def test_mccamy_fuchs_with_the_local_radiation_conditions(condition):
-    """Seed 001 eq 27 (and its cylindrical form) a wavelength away: the same force."""
+    """Yuan, Incecik & Day 2014 eq 27 (and its cylindrical form) a wavelength away:
+    the same force."""
     a, h, k = 1.0, 2.0, 1.0
     w = math.sqrt(G * k * math.tanh(k * h))
     x = solve_waves(bottom_mounted_cylinder_mesh(a, h, 24, 12), [w], [0.0], h, rho=1025.0,
@@ -399,7 +401,7 @@ def test_free_surface_mesh_of_a_hemisphere():
     assert np.abs(cs.normals[:, 2]).max() < 1e-12
     assert (np.einsum("ij,ij->i", cs.normals[:, :2], -cs.centroids[:, :2]) > 0).all()
     assert cs.vertices[:, 2].min() == pytest.approx(-5.0)
-    # raised sources sqrt(area) above their collocation points (seed 001 s. 4)
+    # raised sources sqrt(area) above their collocation points (Yuan, Incecik & Day 2014 s. 4)
     raised = domain.raised_panels()
     np.testing.assert_allclose(raised.centroids[:, 2], np.sqrt(fs.areas))
 
@@ -444,7 +446,8 @@ def test_free_surface_around_library_hulls_one_and_two(name):
 
 
 def test_wigley_pair_in_a_rectangle_solves():
-    """Two Wigley hulls side by side, seed 001 eq 27 on a rectangle: a coarse run."""
+    """Two Wigley hulls side by side, Yuan, Incecik & Day 2014 eq 27 on a rectangle: a coarse
+    run."""
     hull = hull_mesh(library_hull("wigley"), 16, 4)
     pair = [hull.with_name("a").translated((0.0, -10.0, 0.0)),
             hull.with_name("b").translated((0.0, 10.0, 0.0))]

@@ -1,4 +1,4 @@
-"""Two ships passing (seed 000): symmetries, limits, the paper's sample case and eq 21-27."""
+"""Two ships passing (Gourlay 2009): symmetries, limits, the paper's sample case and eq 21-27."""
 
 import math
 
@@ -114,7 +114,7 @@ def test_positions_converge():
 
 
 def test_paper_sample_case_shapes_and_dynamics_close_to_quasi_steady():
-    # Seed 000 s. 3: two containerships of Table 1, 15 kn each, h = 15 m, y_p = 200 m.
+    # Gourlay 2009 s. 3: two containerships of Table 1, 15 kn each, h = 15 m, y_p = 200 m.
     speed = knots_to_m_s(15.0)
     quasi = encounter(EncounterShip(CONTAINERSHIP, speed), EncounterShip(CONTAINERSHIP, speed),
                       Water(15.0), "head_on", 200.0)
@@ -149,7 +149,7 @@ def test_dynamic_response_is_quasi_steady_for_slow_forcing():
 
 
 def test_overtaking_and_head_on_peaks_are_similar():
-    # Seed 000 s. 7: maximum trim and LCF sinkage similar for overtaking and head-on.
+    # Gourlay 2009 s. 7: maximum trim and LCF sinkage similar for overtaking and head-on.
     u_fast, u_slow = knots_to_m_s(15), knots_to_m_s(10)
     head_on = encounter(EncounterShip(CONTAINERSHIP, u_fast), EncounterShip(BULK_CARRIER, u_slow),
                         Water(15.0), "head_on", 200.0)

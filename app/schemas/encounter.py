@@ -80,7 +80,7 @@ class HistoryOut(ResponseModel):
 
 
 class SimplifiedOut(ResponseModel):
-    """Seed 000 eq 21-27 for identical hulls."""
+    """Gourlay 2009 eq 21-27 for identical hulls."""
 
     eta: float
     max_sinkage_lcf_m: float

@@ -1,5 +1,5 @@
-"""``GET /v1/panel-cases``: the bundled two-ship wave cases of seed 001 section 5, and ready
-``POST /v1/panel-runs`` bodies that rerun them."""
+"""``GET /v1/panel-cases``: the bundled two-ship wave cases of Yuan, Incecik & Day 2014 section 5,
+and ready ``POST /v1/panel-runs`` bodies that rerun them."""
 
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ class CaseRadiiOut(ResponseModel):
 
 
 class SetupCorrectionsOut(ResponseModel):
-    """Additional inertia, damping and restoring of a model's set-up (seed 001 Table 3),
-    non-dimensional (``solver.panel.cases.SetupCorrections``), for ``ij`` = 33, 55, 35."""
+    """Additional inertia, damping and restoring of a model's set-up (Yuan, Incecik & Day 2014
+    Table 3), non-dimensional (``solver.panel.cases.SetupCorrections``), for ``ij`` = 33, 55, 35."""
 
     modes: list[str] = Field(description="The ij of each value: 33, 55, 35 (= 53).")
     inertia: list[float] = Field(description="I33 / (rho V), I55 / (rho V L^2), "
@@ -48,8 +48,8 @@ class CaseShipOut(ResponseModel):
     free_dofs: list[str]
     n_body_panels: int = Field(description="Panels on its wetted surface in the paper.")
     roll_damping_fraction: float | None = Field(description="Fraction of critical roll "
-                                                "damping (seed 001 eq 42), when the paper "
-                                                "gives one.")
+                                                "damping (Yuan, Incecik & Day 2014 eq 42), when "
+                                                "the paper gives one.")
     viscous_roll_damping_ratio: float | None = Field(description="B44v / B44 at the case's "
                                                      "speed, when the paper gives it instead.")
     viscous_roll_damping_ratio_zero_speed: float | None
@@ -60,7 +60,8 @@ class CaseShipOut(ResponseModel):
 
 
 class CaseFreeSurfaceOut(ResponseModel):
-    """The paper's free-surface truncation and panel counts (seed 001 Figs 8, 11)."""
+    """The paper's free-surface truncation and panel counts
+    (Yuan, Incecik & Day 2014 Figs 8, 11)."""
 
     upstream_m: float
     downstream_m: float

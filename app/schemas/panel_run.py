@@ -106,8 +106,8 @@ class WaveShipSpec(RequestModel):
     restrained_dofs: list[Dof] = Field(default_factory=list, max_length=6,
                                        description="Modes held fixed (motion 0).")
     roll_damping_fraction: DampingFraction | None = Field(
-        None, description="Roll damping as a fraction of critical (seed 001 eq 42), the "
-        "viscous part added to the radiation damping.")
+        None, description="Roll damping as a fraction of critical (Yuan, Incecik & Day 2014 "
+        "eq 42), the viscous part added to the radiation damping.")
 
 
 class WaveMeshSpec(MeshSpec):
@@ -117,7 +117,8 @@ class WaveMeshSpec(MeshSpec):
     kelvin_panels: quantity("-", ge=0.0, le=12.0, what="Panels") = Field(
         4.0, description="With forward speed and tau > 1/4: free-surface panels per transverse "
         "Kelvin wavelength 2 pi U^2 / g at least (at most three times finer than the ring "
-        "waves need); 0 meshes for the ring and incident waves only, as seed 001's grids do.")
+        "waves need); 0 meshes for the ring and incident waves only, as Yuan, Incecik & "
+        "Day's (2014) grids do.")
 
 
 class PanelWavesRequest(RequestModel):
@@ -141,9 +142,9 @@ class PanelWavesRequest(RequestModel):
                                               "second ship's midships ahead of the first's, m.")
     speed_kn: Speed = Field(0.0, description="Common "
         "forward speed of the ships (in +x), knots. With speed the problems are solved at the "
-        "encounter frequencies omega_e = omega_0 - k U cos(heading) (seed 001 s. 2-3), head to "
-        "beam seas only (cos(heading) <= 0); in finite depth the depth Froude number U / "
-        "sqrt(g h) must stay below 0.9.")
+        "encounter frequencies omega_e = omega_0 - k U cos(heading) (Yuan, Incecik & Day 2014 "
+        "s. 2-3), head to beam seas only (cos(heading) <= 0); in finite depth the depth Froude "
+        "number U / sqrt(g h) must stay below 0.9.")
     headings_deg: list[Angle] = Field(
         default_factory=lambda: [180.0], min_length=1, max_length=12,
         description="Wave directions: 180 head seas, 90 beam seas from starboard (with "
@@ -159,16 +160,16 @@ class PanelWavesRequest(RequestModel):
                                  "cylindrical", "nakos"] = Field(
         "auto", description="On the control surface (a circle): \"auto\" (default) is "
         "\"eigenfunction\" at zero speed and \"doppler\" with speed; \"eigenfunction\", the "
-        "exact eigenfunction condition (zero speed only); \"doppler\", seed 001 eq 25-26, "
-        "the ring wave's local wavenumber k_s and rotation theta of the encounter frequency, "
-        "the quiescent part S_c2 ahead quiet and non-reflecting (at zero speed: eq 27); "
+        "exact eigenfunction condition (zero speed only); \"doppler\", Yuan, Incecik & Day "
+        "2014 eq 25-26, the ring wave's local wavenumber k_s and rotation theta of the encounter "
+        "frequency, the quiescent part S_c2 ahead quiet and non-reflecting (at zero speed: eq 27); "
         "\"sommerfeld\", eq 27 (with speed: the encounter frequency's wavenumber, no Doppler "
         "correction); \"cylindrical\", eq 27 with the cylindrical-spreading correction; "
-        "\"nakos\" (speed only), seed 001 eq 43: the upstream edge quiescent and no condition "
-        "on the control surface, for comparison.")
+        "\"nakos\" (speed only), Yuan, Incecik & Day 2014 eq 43: the upstream edge quiescent and "
+        "no condition on the control surface, for comparison.")
     speed_pressure: Literal["direct", "tuck"] | None = Field(
-        None, description="With speed, how the u0 d(phi)/dx part of the pressure (seed 001 eq "
-        "28) enters the forces: \"direct\" (default; eq 32, d(phi)/dx on the hull) or "
+        None, description="With speed, how the u0 d(phi)/dx part of the pressure (Yuan, Incecik & "
+        "Day 2014 eq 28) enters the forces: \"direct\" (default; eq 32, d(phi)/dx on the hull) or "
         "\"tuck\" (Ogilvie & Tuck's theorem with the m-terms, as strip theory uses it). "
         "Against Journee's Wigley III experiments in head seas the Tuck form is the closer "
         "near the heave-pitch resonance: heave 0.74 / 0.85 / 0.93 (direct 0.79 / 0.85 / 0.92; "
@@ -227,8 +228,8 @@ class PanelEncounterResultOut(ResponseModel):
 
 class ControlSurfaceOut(ResponseModel):
     """The radiation condition met on the control surface at one solved encounter frequency:
-    the ring wave (seed 001 eq 10-13) at points of the control circle's top edge seen from the
-    domain's centre, polar angle from ahead (0) counter-clockwise (to port)."""
+    the ring wave (Yuan, Incecik & Day 2014 eq 10-13) at points of the control circle's top edge
+    seen from the domain's centre, polar angle from ahead (0) counter-clockwise (to port)."""
 
     omega_rad_s: float = Field(description="Encounter frequency solved, rad/s.")
     tau: float = Field(description="U omega_e / g.")
@@ -255,7 +256,8 @@ class WaveFieldOut(ResponseModel):
 
 
 class WavePatternOut(ResponseModel):
-    """Incident, diffracted and radiated waves (with the computed motions), seed 001 eq 37."""
+    """Incident, diffracted and radiated waves (with the computed motions),
+    Yuan, Incecik & Day 2014 eq 37."""
 
     waterlines_m: list[list[list[float]]] = Field(description="Each ship's waterline polygon.")
     fields: list[list[WaveFieldOut]] = Field(description="[heading][frequency].")

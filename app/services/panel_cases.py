@@ -1,5 +1,6 @@
-"""The bundled two-ship wave cases of seed 001 section 5 (:mod:`solver.panel.cases`), and the
-``POST /v1/panel-runs`` bodies (``"problem": "waves"``) that rerun them.
+"""The bundled two-ship wave cases of Yuan, Incecik & Day 2014 section 5
+(:mod:`solver.panel.cases`), and the ``POST /v1/panel-runs`` bodies
+(``"problem": "waves"``) that rerun them.
 
 How a case maps onto :class:`~app.schemas.panel_run.PanelWavesRequest`
 --------------------------------------------------------------------
@@ -210,10 +211,10 @@ def _request_notes(case: WaveCase, speed_kn: float, speed_m_s: float,
                      f"kg) for the table's {ship.mass_kg:.5g} kg ({100.0 * diff:+.1f} %).")
     for ship in case.ships:
         if ship.setup_corrections is not None:
-            notes.append(f"Left out: the set-up corrections of {ship.name} (seed 001 Table 3: "
-                         "additional heave-pitch inertia, damping and restoring of the model "
-                         "set-up); the request cannot carry additional mass, damping or "
-                         "stiffness matrices, so the run is the free model without them.")
+            notes.append(f"Left out: the set-up corrections of {ship.name} (Yuan, Incecik & "
+                         "Day 2014 Table 3: additional heave-pitch inertia, damping and restoring "
+                         "of the model set-up); the request cannot carry additional mass, damping "
+                         "or stiffness matrices, so the run is the free model without them.")
         if ship.viscous_roll_damping_ratio is not None:
             ratio = ship.viscous_roll_damping_ratio if speed_m_s > 0.0 else \
                 ship.viscous_roll_damping_ratio_zero_speed
@@ -251,7 +252,8 @@ def _request_notes(case: WaveCase, speed_kn: float, speed_m_s: float,
                      f"{_froude(case, speed_m_s):.3f}) instead of the paper's {case_kn:.4g} kn "
                      f"({case.forward_speed_m_s:g} m/s).")
     notes.append("radiation_condition is left at 'auto': "
-                 + ("the Doppler-shifted condition of seed 001 eq 25-26 at this speed."
+                 + ("the Doppler-shifted condition of Yuan, Incecik & Day 2014 eq 25-26 at this "
+                    "speed."
                     if speed_m_s > 0.0 else "the eigenfunction condition at zero speed."))
     if case.single_ship_comparison:
         notes.append("The paper also computed each ship alone: post this body with one of the "

@@ -42,9 +42,9 @@ from solver.panel.encounter import MeshDensity, check_panel_encounter, panel_enc
 
 JOB_KIND = "panel_run"
 PANEL_MODEL_VERSION = "panel-encounter/1"
-PANEL_METHOD = ("3-D Rankine source panel method (seed 001 eq 38-41): both hulls, constant "
-                "source panels, the seabed and a rigid lid by images; pressure from the "
-                "unsteady Bernoulli equation at each relative position (quasi-steady)")
+PANEL_METHOD = ("3-D Rankine source panel method (Yuan, Incecik & Day 2014 eq 38-41): both "
+                "hulls, constant source panels, the seabed and a rigid lid by images; pressure "
+                "from the unsteady Bernoulli equation at each relative position (quasi-steady)")
 
 
 def _density(request: PanelEncounterRequest) -> MeshDensity:
@@ -66,7 +66,7 @@ def canonical_panel_encounter(request: PanelEncounterRequest) -> dict:
 def check_panel_run(request: PanelEncounterRequest) -> list[str]:
     """Everything refusable before solving (``SolverError`` naming the field); warnings."""
     if request.dynamic:
-        raise InputError("dynamic", "panel runs are quasi-steady (seed 000 section 3): ask "
+        raise InputError("dynamic", "panel runs are quasi-steady (Gourlay 2009 section 3): ask "
                          "without dynamic, or use POST /v1/encounters for the dynamic "
                          "slender-body answer")
     hulls = _hulls(request)

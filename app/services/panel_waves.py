@@ -11,9 +11,9 @@ dataset plus the netCDF file (base64) as the job's result.
 
 Forward speed
 -------------
-With ``speed_kn > 0`` (``U``, seed 001 s. 2-3) the requested frequencies are wave frequencies
-``omega_0`` (earth-fixed) and each pair of a frequency and a heading ``beta`` is met at the
-encounter frequency ``omega_e = omega_0 - k U cos(beta)``
+With ``speed_kn > 0`` (``U``, Yuan, Incecik & Day 2014 s. 2-3) the requested frequencies are wave
+frequencies ``omega_0`` (earth-fixed) and each pair of a frequency and a heading ``beta`` is met at
+the encounter frequency ``omega_e = omega_0 - k U cos(beta)``
 (:func:`solver.panel.forward.encounter_frequency`).  The problems are solved once at the sorted
 distinct encounter frequencies of all pairs, with all headings (each solved frequency holds
 every heading), and each requested pair is reported from its own encounter frequency: the
@@ -54,14 +54,15 @@ DEPTH_FROUDE_WARNING = 0.7
 """... and above this warned (shallow-water speed effects grow fast towards 1)."""
 FROUDE_WARNING = 0.25
 """Above this length Froude number ``U / sqrt(g Lpp)`` a ship's heave and pitch are warned: the
-uniform-stream linearisation (seed 001 eq 1 with ``phi_s`` neglected, eq 8-9) overpredicts
-their resonance there -- Wigley III at Fn 0.3, lambda/L 1.25: heave 1.95-2.3 against 1.28
-measured (Journee 1992); at Fn 0.2 within 5 % (tests/test_panel_forward.py)."""
+uniform-stream linearisation (Yuan, Incecik & Day 2014 eq 1 with ``phi_s`` neglected, eq 8-9)
+overpredicts their resonance there -- Wigley III at Fn 0.3, lambda/L 1.25: heave 1.95-2.3 against
+1.28 measured (Journee 1992); at Fn 0.2 within 5 % (tests/test_panel_forward.py)."""
 NEGATIVE_DAMPING = 1e-3
 """A ship's own damping coefficient below ``-NEGATIVE_DAMPING`` times the largest damping
 coefficient of its frequency is warned (:func:`damping_warnings`)."""
 TAU_CRITICAL = 0.25
-"""``tau = U omega_e / g = 1/4``: the ring waves ahead coalesce (seed 001 eq 17-24)."""
+"""``tau = U omega_e / g = 1/4``: the ring waves ahead coalesce
+(Yuan, Incecik & Day 2014 eq 17-24)."""
 TAU_WARNING_BAND = 0.02
 """Pairs with ``|tau - 1/4|`` below this are warned (the linear response is singular there)."""
 CONTROL_ANGLES = 72
@@ -217,8 +218,8 @@ def radiation_condition(request: PanelWavesRequest) -> str:
     if condition == "eigenfunction" and speed > 0.0:
         raise InputError("radiation_condition", "'eigenfunction' is the exact condition at "
                          "zero speed only (its outgoing waves are those of the still-water "
-                         "dispersion relation): with speed_kn > 0 ask for 'doppler' (seed 001 "
-                         "eq 25-26, or 'auto'), 'sommerfeld' or 'cylindrical'")
+                         "dispersion relation): with speed_kn > 0 ask for 'doppler' (Yuan, "
+                         "Incecik & Day 2014 eq 25-26, or 'auto'), 'sommerfeld' or 'cylindrical'")
     return condition
 
 
@@ -242,11 +243,11 @@ def check_speed(request: PanelWavesRequest) -> list[str]:
                                f"{froude:.2f} at {request.speed_kn:g} kn in {request.depth_m:g}"
                                f" m: near-critical and transcritical speeds (>= "
                                f"{DEPTH_FROUDE_LIMIT:g}) are beyond the linear theory "
-                               "(seed 001: the steady wave system is not small)")
+                               "(Yuan, Incecik & Day 2014: the steady wave system is not small)")
         if froude > DEPTH_FROUDE_WARNING:
             warnings.append(f"depth Froude number {froude:.2f} above {DEPTH_FROUDE_WARNING:g}:"
                             " the shallow-water speed effects, neglected with the steady "
-                            "disturbance (seed 001 eq 1), grow fast towards 1")
+                            "disturbance (Yuan, Incecik & Day 2014 eq 1), grow fast towards 1")
     return warnings
 
 
@@ -282,16 +283,17 @@ def _wave_problem(request: PanelWavesRequest, hulls, meshes):
             if froude > FROUDE_WARNING:
                 warnings.append(f"{_name(ship, i)}: Froude number {froude:.2f} above "
                                 f"{FROUDE_WARNING:g}: the uniform-stream linearisation "
-                                "(seed 001 eq 8-9, steady disturbance neglected) overpredicts "
-                                "the heave and pitch resonance at such speeds (Wigley III at "
-                                "Fn 0.3: heave 2 against 1.28 measured at lambda/L 1.25)")
+                                "(Yuan, Incecik & Day 2014 eq 8-9, steady disturbance "
+                                "neglected) overpredicts the heave and pitch resonance at such "
+                                "speeds (Wigley III at Fn 0.3: heave 2 against 1.28 measured at "
+                                "lambda/L 1.25)")
         near = np.abs(frequencies.tau - TAU_CRITICAL) < TAU_WARNING_BAND
         for h, w in zip(*np.nonzero(near), strict=True):
             warnings.append(f"heading {request.headings_deg[h]:g} deg, omega_0 "
                             f"{frequencies.wave_omega[w]:.4g} rad/s: tau = "
                             f"{frequencies.tau[h, w]:.3f} is near 1/4, where the ring waves "
-                            "ahead coalesce and the linear response is singular (seed 001 "
-                            "eq 17-24)")
+                            "ahead coalesce and the linear response is singular (Yuan, "
+                            "Incecik & Day 2014 eq 17-24)")
     merged = meshes[0] if len(meshes) == 1 else meshes[0].merged(meshes[1])
     options = FreeSurfaceOptions(panels_per_wavelength=request.mesh.panels_per_wavelength,
                                  kelvin_panels=request.mesh.kelvin_panels)
@@ -433,12 +435,12 @@ def _band_of(solution, i: int):
 def control_surface(solution) -> list[dict]:
     """The ring wave met on the control surface at each solved encounter frequency.
 
-    Seed 001 eq 10-13 (:func:`solver.panel.radiation.ring_wave`) at :data:`CONTROL_ANGLES`
-    points around the control circle's top edge, seen from the domain's centre (the source of
-    the Doppler condition, :func:`solver.panel.forward.doppler_condition`), with the depth the
-    solver used: ``k_s``, ``theta`` and whether the ring wave arrives (``S_c1``) or not
-    (``S_c2``, eq 26); plus ``tau = U omega_e / g`` and, for ``tau > 1/4``, the critical angle
-    of eq 24.
+    Yuan, Incecik & Day 2014 eq 10-13 (:func:`solver.panel.radiation.ring_wave`) at
+    :data:`CONTROL_ANGLES` points around the control circle's top edge, seen from the domain's
+    centre (the source of the Doppler condition, :func:`solver.panel.forward.doppler_condition`),
+    with the depth the solver used: ``k_s``, ``theta`` and whether the ring wave arrives (``S_c1``)
+    or not (``S_c2``, eq 26); plus ``tau = U omega_e / g`` and, for ``tau > 1/4``, the critical
+    angle of eq 24.
     """
     c = solution.coefficients
     angles = np.arange(CONTROL_ANGLES) * (360.0 / CONTROL_ANGLES)
@@ -472,8 +474,8 @@ def pattern_side(pairs: int) -> int:
 def wave_pattern(solution, motions, frequencies: RunFrequencies) -> dict:
     """The total wave elevation around the ships for every requested (frequency, heading).
 
-    Incident, diffracted and radiated waves with the motions ``motions`` (seed 001 eq 37,
-    :func:`solver.panel.problems.wave_elevation`), per unit wave amplitude, on a square grid
+    Incident, diffracted and radiated waves with the motions ``motions`` (Yuan, Incecik & Day 2014
+    eq 37, :func:`solver.panel.problems.wave_elevation`), per unit wave amplitude, on a square grid
     over the control circle of the frequency's mesh (null inside the waterplanes and beyond
     the control surface), evaluated one mesh (band) at a time in blocks of points.
 

@@ -1,5 +1,5 @@
 """Plots of an encounter: LCF sinkage, trim, bow and stern sinkage of both ships against the
-longitudinal separation ``x_cc`` (as in seed 000, figures 3-5 and 7-15); of a panel wave run:
+longitudinal separation ``x_cc`` (as in Gourlay 2009, figures 3-5 and 7-15); of a panel wave run:
 its RAOs and its wave pattern; PNG or SVG."""
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ interval between stations (exact for the cubic times a quadratic weight):
 - displacement volume  ``V = int S dx``,               LCB ``= int x S dx / V``;
 - waterplane area      ``A = int B dx``,               LCF ``= int x B dx / A``;
 - longitudinal second moment of the waterplane about the LCF,
-  ``I_LCF = int (x - x_LCF)^2 B dx``  (seed 000, eq 10).
+  ``I_LCF = int (x - x_LCF)^2 B dx``  (Gourlay 2009, eq 10).
 """
 
 from __future__ import annotations

@@ -6,22 +6,22 @@ them can be geometrically scaled (:func:`library_hull` with ``scale``).
 - ``wigley`` -- the analytic parabolic Wigley hull, L = 100 m, B = 10 m, T = 6.25 m.
 - ``series60_cb060`` ... ``series60_cb080`` -- the five Series 60 parents (Todd 1963),
   integrated from their published offsets at Lpp = 121.92 m (400 ft).
-- ``gourlay_containership`` -- the Panamax containership of seed 000 Table 1 (an S-175 scaled
+- ``gourlay_containership`` -- the Panamax containership of Gourlay 2009 Table 1 (an S-175 scaled
   by 1.268), generated from its published particulars.
-- ``gourlay_bulk_carrier`` -- the bulk carrier of seed 000 Table 3 (a JSRI 1704B), generated
+- ``gourlay_bulk_carrier`` -- the bulk carrier of Gourlay 2009 Table 3 (a JSRI 1704B), generated
   from its published particulars.
-- ``yuan_supply_ship``, ``yuan_frigate`` -- Model 1 of seed 001 section 5.1 (Table 1, after
-  Li 2001): the full-scale supply ship (Ship_a) and frigate (Ship_b), generated from their
-  published particulars.
-- ``ronaess_tanker``, ``ronaess_lng_carrier`` -- Model 2 of seed 001 section 5.2 (Table 2,
-  after Ronaess 2002): the model-scale tanker (Ship_a) and LNG carrier (Ship_b), generated
+- ``yuan_supply_ship``, ``yuan_frigate`` -- Model 1 of Yuan, Incecik & Day 2014 section 5.1
+  (Table 1, after Li 2001): the full-scale supply ship (Ship_a) and frigate (Ship_b), generated from
+  their published particulars.
+- ``ronaess_tanker``, ``ronaess_lng_carrier`` -- Model 2 of Yuan, Incecik & Day 2014 section 5.2
+  (Table 2, after Ronaess 2002): the model-scale tanker (Ship_a) and LNG carrier (Ship_b), generated
   from their published particulars.
 
 None of these six ships' lines are public here: their hulls are parametric forms that
 reproduce the published Lpp, beam, draft, block coefficient or displacement, and whichever
 of C_WP, LCB, LCF and submerged extremities the source gives
-(:mod:`solver.hull.particulars`), not the actual lines.  For the four seed 001 ships the LCB
-is taken at the published longitudinal centre of gravity (a ship floating at rest has its
+(:mod:`solver.hull.particulars`), not the actual lines.  For the four Yuan, Incecik & Day 2014 ships
+the LCB is taken at the published longitudinal centre of gravity (a ship floating at rest has its
 LCB and LCG on one vertical); their wave cases (mass properties, set-up, restraints) are in
 :mod:`solver.panel.cases`.
 """
@@ -70,7 +70,7 @@ def _bulk_carrier() -> SectionHull:
 def _seed001_hull(name: str, lpp_m: float, beam_m: float, draft_m: float,
                   block_coefficient: float, lcg_from_midships_m: float,
                   waterplane_coefficient: float | None = None) -> Callable[[], SectionHull]:
-    """Builder of a seed 001 section 5 hull from its Table 1/2 particulars.
+    """Builder of a Yuan, Incecik & Day 2014 section 5 hull from its Table 1/2 particulars.
 
     The LCB is put at the table's longitudinal centre of gravity (``x_G`` from midships,
     positive forward): a ship floating at rest has its centres of buoyancy and gravity on one
@@ -86,11 +86,10 @@ def _seed001_hull(name: str, lpp_m: float, beam_m: float, draft_m: float,
     return build
 
 
-_YUAN_SOURCE = ("Yuan, Incecik & Day, 'Verification of a new radiation condition for two ships "
-                "advancing in waves' (seed 001), section 5.1 and Table 1, after Li (2001)")
-_RONAESS_SOURCE = ("Yuan, Incecik & Day, 'Verification of a new radiation condition for two "
-                   "ships advancing in waves' (seed 001), section 5.2 and Table 2, after "
-                   "Ronaess (2002)")
+_YUAN_SOURCE = ("Yuan, Incecik & Day (2014), 'Verification of a new radiation condition for "
+                "two ships advancing in waves', section 5.1 and Table 1, after Li (2001)")
+_RONAESS_SOURCE = ("Yuan, Incecik & Day (2014), 'Verification of a new radiation condition for "
+                   "two ships advancing in waves', section 5.2 and Table 2, after Ronaess (2002)")
 _ESTIMATED_ALL = "C_M (Kerlen), C_WP (Series 60 regression) and the LCF"
 _ESTIMATED_CM_LCF = "C_M (Kerlen) and the LCF"
 _NOT_PUBLIC = ("Its lines are not public: this is a parametric form generated from those "

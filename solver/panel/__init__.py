@@ -1,5 +1,5 @@
-"""3-D Rankine source panel method (seed 001): meshes, influence coefficients, problems,
-motions.
+"""3-D Rankine source panel method (Yuan, Incecik & Day 2014): meshes, influence coefficients,
+problems, motions.
 
 - :mod:`solver.panel.mesh` -- the immutable :class:`PanelMesh` (flat quadrilateral panels,
   normals into the fluid), meshes of any :class:`solver.hull.SectionHull` (Lewis sections) and
@@ -8,24 +8,26 @@ motions.
   cylinders for validation;
 - :mod:`solver.panel.gdf` -- WAMIT GDF files;
 - :mod:`solver.panel.influence` -- potential and velocity influence coefficients of constant
-  source panels (exact near field, multipoles far away), image systems for the seabed (seed 001
-  eq 39) and the free-surface limits, built once per geometry; the rigid-body Neumann problem
-  (added masses at zero and infinite frequency, unbounded fluid, walls);
-- :mod:`solver.panel.radiation` -- the Doppler-shifted radiation condition (seed 001 eq 10-27);
+  source panels (exact near field, multipoles far away), image systems for the seabed
+  (Yuan, Incecik & Day 2014 eq 39) and the free-surface limits, built once per geometry; the
+  rigid-body Neumann problem (added masses at zero and infinite frequency, unbounded fluid, walls);
+- :mod:`solver.panel.radiation` -- the Doppler-shifted radiation condition
+  (Yuan, Incecik & Day 2014 eq 10-27);
 - :mod:`solver.panel.freesurface` -- meshes of the free surface (z = 0 around the bodies'
   waterlines, graded O-grids joined across a gap) and of the control surface down to the
   seabed;
 - :mod:`solver.panel.problems` -- radiation and diffraction of one or two bodies at zero speed
-  in finite depth (seed 001 eq 2-9, 27-34), Haskind excitation, wave elevation (eq 37);
+  in finite depth (Yuan, Incecik & Day 2014 eq 2-9, 27-34), Haskind excitation, wave elevation
+  (eq 37);
 - :mod:`solver.panel.layer` -- influence coefficients between a rigid lid and the seabed,
   exact at any distance (image sum near, eigenfunction expansion far);
 - :mod:`solver.panel.encounter` -- the 3-D squat of one ship and of two ships passing;
 - :mod:`solver.panel.coefficients` -- :class:`WaveCoefficients`, the labelled added mass,
   damping and excitation of bodies in waves;
 - :mod:`solver.panel.motions` -- rigid-body mass and restoring matrices and the coupled motions
-  (seed 001 eq 35-36, 42);
-- :mod:`solver.panel.cases` -- the bundled two-ship wave cases of seed 001 section 5 (Tables
-  1-3): hulls, mass properties, restraints, roll damping, set-up corrections, placement;
+  (Yuan, Incecik & Day 2014 eq 35-36, 42);
+- :mod:`solver.panel.cases` -- the bundled two-ship wave cases of Yuan, Incecik & Day 2014 section 5
+  (Tables 1-3): hulls, mass properties, restraints, roll damping, set-up corrections, placement;
 - :mod:`solver.panel.dataset` -- xarray datasets, netCDF and JSON summaries of a wave run
   (imported on its own: it brings xarray).
 """

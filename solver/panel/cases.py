@@ -1,8 +1,8 @@
-r"""Bundled wave cases: the two side-by-side ship pairs of seed 001 section 5.
+r"""Bundled wave cases: the two side-by-side ship pairs of Yuan, Incecik & Day 2014 section 5.
 
 Each :class:`WaveCase` holds, as plain data with the paper's table or section cited, what a
-two-ship run of seed 001 needs besides the panel solver: the bundled hull of each ship
-(:mod:`solver.hull.library`), its mass properties and restraints, the roll damping and the
+two-ship run of Yuan, Incecik & Day 2014 needs besides the panel solver: the bundled hull of each
+ship (:mod:`solver.hull.library`), its mass properties and restraints, the roll damping and the
 model set-up corrections, the relative position of the ships, the speed, heading, water, the
 free-surface truncation and panel counts the paper used, and the wavelengths of its figures.
 
@@ -14,9 +14,9 @@ free-surface truncation and panel counts the paper used, and the wavelengths of 
 Readings of the tables (assumptions, with their reasons)
 --------------------------------------------------------
 - **Axes.**  Each ship's own axes: ``x`` forward from its AP, ``y`` to port, ``z`` up from the
-  calm waterline (the project's axes; seed 001 section 2.1 also has ``z`` up).  ``X_G`` of
-  Tables 1-2 is measured from midships, positive forward (the tanker's ``X_G = +0.086 m`` with
-  ``C_B = 0.83`` can only be forward), so ``x_G = Lpp/2 + X_G``.
+  calm waterline (the project's axes; Yuan, Incecik & Day 2014 section 2.1 also has ``z`` up).
+  ``X_G`` of Tables 1-2 is measured from midships, positive forward (the tanker's ``X_G = +0.086 m``
+  with ``C_B = 0.83`` can only be forward), so ``x_G = Lpp/2 + X_G``.
 - **Vertical centre of gravity.**  ``Z_G`` "rel. calm waterline" is the signed height of G in
   the paper's upward ``z`` (section 2.1): ``z_G = +Z_G``, above the waterline when positive.
   Table 2's tanker value is negative (-0.052 m), which only a signed coordinate can be.  The
@@ -59,7 +59,7 @@ Readings of the tables (assumptions, with their reasons)
 - **Wavelengths**: the figures' axes are not in the text; ``wavelength_ratio_range``
   (``lambda / L_a``) covers every wavelength the text names, with a margin.
 
-The set-up corrections (seed 001 Table 3, Ronaess 2002, Ship_b of Model 2) are
+The set-up corrections (Yuan, Incecik & Day 2014 Table 3, Ronaess 2002, Ship_b of Model 2) are
 non-dimensional with ``rho``, ``V_b``, ``L_b``, ``g`` and ``A_wb`` in the usual way
 (:class:`SetupCorrections`).  This module is plain data and numpy: it builds no meshes and
 solves nothing.
@@ -95,9 +95,9 @@ def _finite_tuple(values, name: str, size: int | None = None) -> tuple[float, ..
 class SetupCorrections:
     r"""Additional inertia, damping and restoring of a model's set-up, non-dimensional.
 
-    Heave-pitch corrections (seed 001 Table 3, after Ronaess 2002) made non-dimensional with
-    the density ``rho``, the displaced volume ``V``, the length ``L``, ``g`` and the
-    waterplane area ``A_w`` in the usual way:
+    Heave-pitch corrections (Yuan, Incecik & Day 2014 Table 3, after Ronaess 2002) made
+    non-dimensional with the density ``rho``, the displaced volume ``V``, the length ``L``, ``g``
+    and the waterplane area ``A_w`` in the usual way:
 
     - inertia:   ``I33 / (rho V)``,  ``I55 / (rho V L^2)``,  ``I35 / (rho V L)``;
     - damping:   ``B33 / (rho V sqrt(g/L))``,  ``B55 / (rho V L^2 sqrt(g/L))``,
@@ -196,14 +196,14 @@ class ShipCase:
     n_body_panels : int
         Panels on its wetted surface in the paper.
     roll_damping_fraction : float, optional
-        ``kappa`` of seed 001 eq 42 (fraction of critical roll damping), when the paper
-        gives one.
+        ``kappa`` of Yuan, Incecik & Day 2014 eq 42 (fraction of critical roll damping), when the
+        paper gives one.
     viscous_roll_damping_ratio, viscous_roll_damping_ratio_zero_speed : float, optional
         ``B44v / B44`` (viscous over radiation roll damping) at the case's forward speed and
-        at zero speed, when the paper gives them instead (seed 001 section 5.2.1).
+        at zero speed, when the paper gives them instead (Yuan, Incecik & Day 2014 section 5.2.1).
     roll_centre_z_m : float, optional
         Height above the calm waterline of the axis the set-up forces the model to roll
-        about, m (seed 001 section 5.2), when there is one.
+        about, m (Yuan, Incecik & Day 2014 section 5.2), when there is one.
     setup_corrections : SetupCorrections, optional
         Additional inertia, damping and restoring of the set-up.
     source : str
@@ -328,7 +328,8 @@ def place_ship(ship: ShipCase, midships_x_m: float, midships_y_m: float = 0.0) -
 def setup_matrices(ship: ShipCase, rho_kg_m3: float, gravity_m_s2: float = GRAVITY_M_S2, *,
                    waterplane_area_m2: float | None = None, volume_m3: float | None = None
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Dimensional set-up corrections of a ship (seed 001 Table 3; :class:`SetupCorrections`).
+    """Dimensional set-up corrections of a ship
+    (Yuan, Incecik & Day 2014 Table 3; :class:`SetupCorrections`).
 
     Parameters
     ----------
@@ -364,7 +365,8 @@ def setup_matrices(ship: ShipCase, rho_kg_m3: float, gravity_m_s2: float = GRAVI
 # ============================================================================ pairs
 @dataclass(frozen=True)
 class FreeSurfaceDomain:
-    """Truncation of the free surface and panel counts of a run (seed 001 Figs 8 and 11).
+    """Truncation of the free surface and panel counts of a run
+    (Yuan, Incecik & Day 2014 Figs 8 and 11).
 
     Attributes
     ----------
@@ -389,7 +391,8 @@ class FreeSurfaceDomain:
 
 @dataclass(frozen=True)
 class WavePatternCase:
-    """A wave-pattern figure of seed 001: ``lambda / L_b``, ``F_n`` (on ``L_a``) and ``tau``."""
+    """A wave-pattern figure of Yuan, Incecik & Day 2014: ``lambda / L_b``, ``F_n``
+    (on ``L_a``) and ``tau``."""
 
     figures: str
     wavelength_ratio_b: float
@@ -413,7 +416,7 @@ class WaveCase:
     forward_speed_m_s : float
         ``u_0`` of both ships, m/s.
     heading_deg : float
-        ``beta`` (seed 001 section 2.1: 180 deg head seas).
+        ``beta`` (Yuan, Incecik & Day 2014 section 2.1: 180 deg head seas).
     rho_kg_m3, gravity_m_s2 : float
     depth_m : float or None
         None: deep water.
@@ -487,7 +490,7 @@ class WaveCase:
 
     @property
     def froude_number(self) -> float:
-        """``F_n = u_0 / sqrt(g L_a)`` (seed 001 section 5.2)."""
+        """``F_n = u_0 / sqrt(g L_a)`` (Yuan, Incecik & Day 2014 section 5.2)."""
         return self.forward_speed_m_s / math.sqrt(self.gravity_m_s2 * self.ship_a.lpp_m)
 
     def wavelengths_m(self, n: int = 41) -> np.ndarray:
@@ -516,14 +519,15 @@ class WaveCase:
                 - k * self.forward_speed_m_s * math.cos(self.heading_rad))
 
     def tau(self, wavelengths_m) -> np.ndarray:
-        """``tau = u_0 omega_e / g`` of the given wavelengths (seed 001 section 2.3)."""
+        """``tau = u_0 omega_e / g`` of the given wavelengths
+        (Yuan, Incecik & Day 2014 section 2.3)."""
         return self.forward_speed_m_s * self.encounter_frequencies(wavelengths_m) \
             / self.gravity_m_s2
 
     def placements(self) -> tuple[ShipPlacement, ShipPlacement]:
         """Both ships in the paper's earth axes ``o-xyz`` (origin on the calm water above
-        Ship_a's G; seed 001 section 2.1): Ship_a's G at ``x = 0``, Ship_b's at ``x = -d_l``,
-        ``y = ship_b_side d_t``."""
+        Ship_a's G; Yuan, Incecik & Day 2014 section 2.1): Ship_a's G at ``x = 0``, Ship_b's at
+        ``x = -d_l``, ``y = ship_b_side d_t``."""
         a, b = self.ship_a, self.ship_b
         x_gb = -self.longitudinal_distance_m
         return (place_ship(a, -a.lcg_from_midships_m, 0.0),
@@ -547,8 +551,8 @@ class WaveCase:
 
 
 # ============================================================================ the cases
-_SEED = "Yuan, Incecik & Day, 'Verification of a new radiation condition for two ships " \
-        "advancing in waves' (seed 001)"
+_SEED = "Yuan, Incecik & Day (2014), 'Verification of a new radiation condition for two " \
+        "ships advancing in waves'"
 _TABLE1 = f"{_SEED}, Table 1 and section 5.1 (after Li 2001)"
 _TABLE2 = f"{_SEED}, Table 2 and section 5.2 (after Ronaess 2002)"
 
@@ -589,10 +593,11 @@ _LNG_CARRIER = ShipCase(
 
 _MODEL1 = WaveCase(
     name="yuan_model1_supply_frigate",
-    description="Model 1 of seed 001: full-scale supply ship (Ship_a) and frigate (Ship_b) "
-                "side by side, 52.702 m apart, Gs abreast, at 6.18 m/s (F_n 0.147 on L_a, "
-                "'0.15' in the paper) in head seas, heave, roll and pitch free; Li's (2001) "
-                "experiments. Hulls generated from Table 1's particulars (lines not public).",
+    description="Model 1 of Yuan, Incecik & Day 2014: full-scale supply ship (Ship_a) and "
+                "frigate (Ship_b) side by side, 52.702 m apart, Gs abreast, at 6.18 m/s (F_n "
+                "0.147 on L_a, '0.15' in the paper) in head seas, heave, roll and pitch free; "
+                "Li's (2001) experiments. Hulls generated from Table 1's particulars (lines not "
+                "public).",
     source=f"{_TABLE1}; Fig. 8",
     ship_a=_SUPPLY_SHIP, ship_b=_FRIGATE,
     transverse_distance_m=52.702, longitudinal_distance_m=0.0,
@@ -611,11 +616,11 @@ _MODEL1 = WaveCase(
 
 _MODEL2 = WaveCase(
     name="yuan_model2_tanker_lng",
-    description="Model 2 of seed 001: model-scale tanker (Ship_a) and LNG carrier (Ship_b) "
-                "side by side, 1.25 m apart, midships abreast (Gs 0.09 m apart), at 0.912 m/s "
-                "(F_n 0.15 on L_a) in head seas, in fresh tank water; Ronaess's (2002) "
-                "experiments with her set-up corrections. Hulls generated from Table 2's "
-                "particulars (lines not public).",
+    description="Model 2 of Yuan, Incecik & Day 2014: model-scale tanker (Ship_a) and LNG "
+                "carrier (Ship_b) side by side, 1.25 m apart, midships abreast (Gs 0.09 m "
+                "apart), at 0.912 m/s (F_n 0.15 on L_a) in head seas, in fresh tank water; "
+                "Ronaess's (2002) experiments with her set-up corrections. Hulls generated from "
+                "Table 2's particulars (lines not public).",
     source=f"{_TABLE2}; Table 3; Fig. 11",
     ship_a=_TANKER, ship_b=_LNG_CARRIER,
     transverse_distance_m=1.25, longitudinal_distance_m=0.09,

@@ -5,16 +5,16 @@ motions (:mod:`solver.panel.motions`) and the datasets (:mod:`solver.panel.datas
 
 Conventions
 -----------
-- Time dependence ``exp(-i omega t)`` (seed 001 eq 1): a quantity ``q(t) = Re[Q exp(-i omega
-  t)]``; so a velocity is ``-i omega`` times its displacement amplitude.
-- Incident wave of amplitude ``zeta_a`` travelling in direction ``beta`` (seed 001 section 2.1:
-  the angle between the propagation direction and the x axis; ``beta = pi`` head seas, ``pi/2``
-  beam seas from starboard):  ``zeta_0 = zeta_a Re[exp(i (k (x cos beta + y sin beta) -
+- Time dependence ``exp(-i omega t)`` (Yuan, Incecik & Day 2014 eq 1): a quantity ``q(t) = Re[Q
+  exp(-i omega t)]``; so a velocity is ``-i omega`` times its displacement amplitude.
+- Incident wave of amplitude ``zeta_a`` travelling in direction ``beta`` (Yuan, Incecik & Day 2014
+  section 2.1: the angle between the propagation direction and the x axis; ``beta = pi`` head seas,
+  ``pi/2`` beam seas from starboard):  ``zeta_0 = zeta_a Re[exp(i (k (x cos beta + y sin beta) -
   omega t))]`` at the origin of the earth axes.
 - Radiation force in mode ``i`` from motion ``eta_j``: ``F_i = (omega^2 A_ij + i omega B_ij)
   eta_j``, i.e. ``-A`` times the acceleration minus ``B`` times the velocity.  Motions solve
-  ``[-omega^2 (M + A) - i omega B + C] eta = F_exc`` (seed 001 eq 35-36, whose ``+ i omega B``
-  belongs to ``exp(+i omega t)``).
+  ``[-omega^2 (M + A) - i omega B + C] eta = F_exc`` (Yuan, Incecik & Day 2014 eq 35-36, whose
+  ``+ i omega B`` belongs to ``exp(+i omega t)``).
 - Modes: the six rigid-body modes of each body (:data:`solver.panel.mesh.RIGID_BODY_DOFS`)
   about its reference point, labelled ``"dof"`` for one body and ``"body__dof"`` for several
   (:attr:`solver.panel.mesh.PanelMesh.dof_names`).  Rotations in radians.
@@ -51,7 +51,8 @@ class WaveCoefficients:
     damping : ndarray, shape (nw, n, n)
         ``B_ij``, kg/s, kg m/s, kg m^2/s.
     froude_krylov : ndarray of complex, shape (nw, nh, n)
-        Excitation from the incident-wave pressure alone (seed 001 eq 33-34 with ``p_0``).
+        Excitation from the incident-wave pressure alone
+        (Yuan, Incecik & Day 2014 eq 33-34 with ``p_0``).
     diffraction : ndarray of complex, shape (nw, nh, n)
         Excitation from the diffraction pressure (eq 33-34 with ``p_7``).
     reference_points : ndarray, shape (nb, 3)

@@ -205,7 +205,7 @@ def _motion_variables(motions) -> dict:
         "roll_viscous_damping": (("omega", "body"), motions.roll_viscous_damping,
                                  {"units": "kg m^2/s",
                                   "long_name": "equivalent linear viscous roll damping B44v "
-                                               "(seed 001 eq 42)"}),
+                                               "(Yuan, Incecik & Day 2014 eq 42)"}),
         "roll_damping_fraction": ("body", motions.roll_damping_fraction,
                                   {"units": "1", "long_name": "requested fraction of critical "
                                                               "roll damping (NaN: none)"}),

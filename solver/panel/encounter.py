@@ -1,24 +1,24 @@
 """3-D squat of one ship, and of two ships passing, by the Rankine source panel method.
 
-The same question as :func:`solver.passing.encounter` (seed 000), answered with the 3-D
+The same question as :func:`solver.passing.encounter` (Gourlay 2009), answered with the 3-D
 potential flow around both hulls instead of slender-body theory, so that close passing,
 separations below a ship length and a short ship beside a long one can be computed and
 compared with the slender-body answer.
 
 The flow at one relative position
 ---------------------------------
-Quasi-steady, as seed 000 section 3 justifies: at each relative position of the two hulls
+Quasi-steady, as Gourlay 2009 section 3 justifies: at each relative position of the two hulls
 the potential ``phi`` of the flow they make, moving through still water of depth ``h`` with
 their velocities ``U_k`` (along ``x``), satisfies
 
-- on each wetted hull ``S_k``: ``d phi / dn = U_k . n`` (seed 001 eq 4-7 with the hull in
-  steady translation instead of oscillation; ``n`` out of the hull);
+- on each wetted hull ``S_k``: ``d phi / dn = U_k . n`` (Yuan, Incecik & Day 2014 eq 4-7 with the
+  hull in steady translation instead of oscillation; ``n`` out of the hull);
 - on the seabed ``z = -h``: ``d phi / dz = 0``; on the free surface ``z = 0``: the rigid lid
   ``d phi / dz = 0`` (the double body, the limit ``Fh -> 0`` of the free-surface condition),
   both by images (:mod:`solver.panel.layer`, the Green function exact at any distance).
 
-``phi = sum_j S_ij sigma_j`` from source panels on both hulls (seed 001 eq 38-41).  By
-linearity ``phi = phi^(1) + phi^(2)``, each the flow of one ship moving with the other at
+``phi = sum_j S_ij sigma_j`` from source panels on both hulls (Yuan, Incecik & Day 2014 eq 38-41).
+By linearity ``phi = phi^(1) + phi^(2)``, each the flow of one ship moving with the other at
 rest beside it, so each ship's speed can carry its own shallow-water factor (below).
 
 Pressure, force, sinkage
@@ -34,7 +34,7 @@ alone).  For a ship alone this is the steady ``p = rho (U phi_x - |grad phi|^2 /
 velocity on the hull is the source sheet's on the fluid side (principal value plus
 ``-2 pi sigma n``).  Then ``Z = -sum p n_z A`` (up) and the bow-down moment about the LCF
 ``M = sum [(x - x_F) n_z - z n_x] p A`` in the ship's own axes, and the hydrostatic balance of
-seed 000 eq 8-9 (:mod:`solver.squat.balance`): ``s_LCF = -Z / (rho g A_wp)``,
+Gourlay 2009 eq 8-9 (:mod:`solver.squat.balance`): ``s_LCF = -Z / (rho g A_wp)``,
 ``theta = M / (rho g I_LCF)``, the waterplane of the section hull.
 
 The shallow-water speed effect
@@ -60,16 +60,16 @@ the ship that makes it; a moored ship makes none):
 This keeps the 3-D near field of the double body and the shallow-water growth; it is a
 low-``Fh`` approximation, less certain above ``Fh ~ 0.7`` (warned); the free-surface
 elevation itself (the waves) is not modelled.  A linearised free surface in the ships' common
-frame (seed 001 eq 9 at ``omega = 0``) is not offered yet.
+frame (Yuan, Incecik & Day 2014 eq 9 at ``omega = 0``) is not offered yet.
 
 Against slender-body theory (measured, tests)
 ---------------------------------------------
 A Wigley hull (L/B = 10) in h/T = 1.5: sinkage within 1.5 % of Tuck's; in deeper water the
 3-D flow under the keel departs (+20 % at h/T = 3) and for full hulls the squeeze under the
 keel adds sinkage as the gap narrows (Series 60 Cb 0.80: +1.5 % at h/T = 1.5, +6.5 % at 1.2).
-Two Wigley hulls head-on a ship length apart: the histories within 2 % of seed 000's; 0.3 L
+Two Wigley hulls head-on a ship length apart: the histories within 2 % of Gourlay's (2009); 0.3 L
 apart, +21 % (the near field).  Overtaking at U and U/2, the faster ship's excursion is 32 %
-above seed 000's: its linear superposition leaves out the quadratic Bernoulli term (with the
+above Gourlay's (2009): its linear superposition leaves out the quadratic Bernoulli term (with the
 cross term of the two flows) and each hull's flow around the other; without both
 (``quadratic=False, mutual=False``) the two agree within 5 %.
 
@@ -358,10 +358,10 @@ def panel_encounter(ship: EncounterShip, other: EncounterShip, water: Water, kin
         without it the pressure is the linear ``-rho d phi/dt`` of slender-body theory, which
         also drops the cross term ``rho grad phi^(1) . grad phi^(2)`` of the two ships' flows
         (see the module notes: the difference it makes is physics the linear superposition
-        of seed 000 leaves out).
+        of Gourlay 2009 leaves out).
     mutual : bool
         Solve the coupled problem, each hull in the flow around the other (default); without,
-        each ship's sources are those it has alone (the superposition of seed 000, for
+        each ship's sources are those it has alone (the superposition of Gourlay 2009, for
         comparison).
     progress : callable, optional
         ``progress(done, total)`` after each position.

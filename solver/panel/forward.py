@@ -1,8 +1,9 @@
-"""Forward speed in the Rankine panel method of seed 001: the pieces that change with ``u0``.
+"""Forward speed in the Rankine panel method of Yuan, Incecik & Day 2014: the pieces that change
+with ``u0``.
 
 Two ships advance with the common speed ``u0`` in +x through regular waves; the problems are
 posed in axes moving with them, where the undisturbed flow is the uniform stream ``-u0 e_x``
-(the steady disturbance ``phi_s`` is neglected, seed 001 eq 1).  With time factor
+(the steady disturbance ``phi_s`` is neglected, Yuan, Incecik & Day 2014 eq 1).  With time factor
 ``exp(-i omega t)`` (``omega`` the encounter frequency ``omega_e``):
 
 - encounter frequency ``omega_e = omega_0 - k u0 cos(beta)`` (:func:`encounter_frequency`,
@@ -107,7 +108,8 @@ def wave_frequency(omega_e: float, speed_m_s: float, heading: float, depth_m: fl
 
 # ====================================================================== body
 def m_terms(mesh: PanelMesh) -> np.ndarray:
-    """The m-terms of the uniform stream, seed 001 eq 8, per unit speed, shape (m, 6 nb).
+    """The m-terms of the uniform stream, Yuan, Incecik & Day 2014 eq 8, per unit speed, shape
+    (m, 6 nb).
 
     ``(m_1, m_2, m_3) = 0``, ``(m_4, m_5, m_6) = (0, n_3, -n_2)`` on each body's own panels
     (columns as :meth:`PanelMesh.rigid_body_modes`): ``-(n . grad)(x x W)`` for ``W = -e_x``,
@@ -215,18 +217,18 @@ def upwind_operators(free_surface: PanelMesh, speed_m_s: float,
                      radius: float = UPWIND_RADIUS) -> tuple[csr_matrix, csr_matrix]:
     """Upwind difference operators ``D_x``, ``D_xx`` on the free-surface collocation points.
 
-    Seed 001 eq 40 takes ``phi_xx`` by the first-order upwind difference ``(phi_{j+2} -
-    2 phi_{j+1} + phi_j) / dx^2`` along a grid line, from the point and the next two upstream
-    (the stream ``-u0 e_x`` brings the information from ``+x``).  The free surface here is an
-    unstructured ring grid, so the same stencil is built by least squares: at each collocation
+    Yuan, Incecik & Day 2014 eq 40 takes ``phi_xx`` by the first-order upwind difference
+    ``(phi_{j+2} - 2 phi_{j+1} + phi_j) / dx^2`` along a grid line, from the point and the next two
+    upstream (the stream ``-u0 e_x`` brings the information from ``+x``).  The free surface here is
+    an unstructured ring grid, so the same stencil is built by least squares: at each collocation
     point a quadratic in ``(x, y)`` is fitted to the values at the point (weighted strongly)
     and at the points on its upstream side (``(x_j - x_i) u0 >= 0``) within ``radius`` times
     the local spacing (the eighth-nearest point's distance over ``sqrt 2``: ``h`` on a square
     grid), and ``D_xx`` is its second x-derivative there: on a square grid its weights summed
     over each grid column are eq 40's ``(1, -2, 1) / dx^2`` (the fit averages eq 40 over the
     neighbouring lines), first order as eq 40 is.  ``D_x`` is the x-derivative of the same fit
-    over the points on both sides, central and second order: the seed takes ``phi_x``
-    analytically (in its source formulation), without numerical damping; the direct
+    over the points on both sides, central and second order: Yuan, Incecik & Day (2014) take
+    ``phi_x`` analytically (in their source formulation), without numerical damping; the direct
     formulation has only the potential, and a central difference is its closest
     counterpart.  (A one-sided ``D_x`` as well damps the waves more: the heave damping of the
     Wigley III hull at Fn 0.3, ``omega_e sqrt(L/g) = 3.34``, came out a tenth lower, further
@@ -241,9 +243,9 @@ def upwind_operators(free_surface: PanelMesh, speed_m_s: float,
     0.5 % of what they were; a balance of 0.3 left the hemisphere's -914).  (One-sided next to
     every waterline instead also steadied the hemisphere but took the Wigley's heave damping at
     Fn 0.3 from 7-16 % to 15-40 % below the measurement.)  The one-sided stencil adds the
-    numerical damping that keeps the scheme stable (seed 001 s. 4).  The stencil is chosen by
-    distance, so it is as symmetric as the grid.  Where the upstream side cannot carry the fit
-    (the upstream edge of the free surface, the waterline just ahead of a stern, the thin
+    numerical damping that keeps the scheme stable (Yuan, Incecik & Day 2014 s. 4).  The stencil is
+    chosen by distance, so it is as symmetric as the grid.  Where the upstream side cannot carry the
+    fit (the upstream edge of the free surface, the waterline just ahead of a stern, the thin
     outermost ring), the points on both sides within ``radius`` are used.
 
     Parameters
@@ -295,10 +297,10 @@ def upstream_edge(free_surface: PanelMesh, outer_m: np.ndarray, speed_m_s: float
                   width: float = 1.5) -> np.ndarray:
     """Free-surface panels along the upstream edge of the domain, for Nakos's condition eq 43.
 
-    Seed 001 eq 43 (after Nakos 1990): no scattered wave travels ahead of the ships, ``(i omega
-    - u0 d/dx) phi = (i omega - u0 d/dx)^2 phi = 0`` at the upstream boundary.  The panels it
-    applies to are those within ``width`` panel sizes of the outer boundary where the boundary
-    faces upstream (its outward normal within 70 degrees of ``sign(u0) e_x``).
+    Yuan, Incecik & Day 2014 eq 43 (after Nakos 1990): no scattered wave travels ahead of the
+    ships, ``(i omega - u0 d/dx) phi = (i omega - u0 d/dx)^2 phi = 0`` at the upstream boundary.
+    The panels it applies to are those within ``width`` panel sizes of the outer boundary where
+    the boundary faces upstream (its outward normal within 70 degrees of ``sign(u0) e_x``).
 
     Returns
     -------
@@ -386,7 +388,8 @@ def _quadratic_fit(rel: np.ndarray, use: np.ndarray, reduce: bool):
 def doppler_condition(control_surface: PanelMesh, omega_e: float, speed_m_s: float,
                       depth_m: float | None, source_xy, gravity: float = GRAVITY_M_S2,
                       quiescent: str = "rest") -> np.ndarray:
-    """Seed 001 eq 25-26 as ``d phi/dn = C phi`` on the control surface (``n`` into the fluid).
+    """Yuan, Incecik & Day 2014 eq 25-26 as ``d phi/dn = C phi`` on the control surface
+    (``n`` into the fluid).
 
     At each control panel the ring wave of a source at ``source_xy`` advancing at ``u0``
     (:func:`~solver.panel.radiation.ring_wave`, eq 10-13) arrives with the wavenumber ``k_s``

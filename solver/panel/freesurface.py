@@ -1,10 +1,10 @@
 """Meshes of the free surface and of the control surface around one or two floating bodies.
 
-The fluid domain of the Rankine source method (seed 001 s. 4, Fig 8 and 11) is bounded by the
-bodies' wetted surfaces, the free surface ``z = 0`` outside their waterlines, truncated at a
-closed curve, the control surface -- vertical panels from that curve down to the seabed
-``z = -h`` -- and the seabed itself (represented by the image of seed 001 eq 39, so not
-panelled).
+The fluid domain of the Rankine source method (Yuan, Incecik & Day 2014 s. 4, Fig 8 and 11) is
+bounded by the bodies' wetted surfaces, the free surface ``z = 0`` outside their waterlines,
+truncated at a closed curve, the control surface -- vertical panels from that curve down to the
+seabed ``z = -h`` -- and the seabed itself (represented by the image of Yuan, Incecik & Day 2014
+eq 39, so not panelled).
 
 Normal convention
 -----------------
@@ -28,9 +28,9 @@ conforming mesh), which lets the mesh coarsen outwards by splitting rays.
   off); rings lie at distances growing geometrically from the waterline panel size by
   ``growth`` per ring up to the largest panel size ``h = lambda_min / panels_per_wavelength``,
   and narrowing again, by the same ratio, to ``0.1 h`` at the outer boundary
-  (:data:`OUTER_RING`), on which the last ring lies (a circle by default, or a rectangle, seed
-  001 Fig 8/11).  Each ray keeps the same ring distances near the body; beyond half the
-  shortest exit distance its distances are stretched to end on the boundary.  Where the chord
+  (:data:`OUTER_RING`), on which the last ring lies (a circle by default, or a rectangle, Yuan,
+  Incecik & Day 2014 Fig 8/11).  Each ray keeps the same ring distances near the body; beyond half
+  the shortest exit distance its distances are stretched to end on the boundary.  Where the chord
   between two rays exceeds ``1.5`` times the widest ring spacing so far a ray is inserted
   between them (starting from the chord's midpoint), so that the panels stay near square.
 - Two bodies: the waterlines are joined by two "bridges", from the edges of the convex hull of
@@ -76,9 +76,9 @@ are those built without the symmetry.
 The control surface
 -------------------
 One column of vertical panels under each edge of the free surface's outer boundary, from
-``z = 0`` to the seabed ``z = -h`` (with the seabed image, seed 001 eq 39) -- for deep water
-the solver uses a seabed deep enough not to matter (:mod:`solver.panel.problems`).  The rows
-start at ``0.1 h`` (:data:`CONTROL_FIRST_ROW`, at most the outer edges' length) and grow by
+``z = 0`` to the seabed ``z = -h`` (with the seabed image, Yuan, Incecik & Day 2014 eq 39) -- for
+deep water the solver uses a seabed deep enough not to matter (:mod:`solver.panel.problems`).  The
+rows start at ``0.1 h`` (:data:`CONTROL_FIRST_ROW`, at most the outer edges' length) and grow by
 ``depth_growth`` downwards, where the waves decay.
 
 Why small panels along the edge where the free surface meets the control surface: constant
@@ -100,8 +100,8 @@ wavelength (``margin_wavelengths = 0``: a circle of radius ``2a`` around a hemis
 
 Raised sources
 --------------
-For the source formulation (seed 001 s. 4) each free-surface source panel is raised above
-its collocation point (the panel centroid on ``z = 0``) by ``dz = sqrt(area)``
+For the source formulation (Yuan, Incecik & Day 2014 s. 4) each free-surface source panel is raised
+above its collocation point (the panel centroid on ``z = 0``) by ``dz = sqrt(area)``
 (:meth:`FreeSurfaceMesh.raised_panels`).
 """
 
@@ -167,7 +167,7 @@ class FreeSurfaceOptions:
     rectangle_m : sequence of 4 floats, optional
         Distances of the rectangle's sides from the waterlines' bounding box, m:
         ``(aft, forward, starboard, port)``, i.e. downstream (``-x``), upstream (``+x``),
-        ``-y`` and ``+y`` (seed 001 Fig 8 and 11); default all the margin.
+        ``-y`` and ``+y`` (Yuan, Incecik & Day 2014 Fig 8 and 11); default all the margin.
     max_turn_deg : float
         Largest angle between neighbouring rays at a corner of the waterline, degrees.
     depth_growth : float
@@ -178,8 +178,8 @@ class FreeSurfaceOptions:
     kelvin_panels : float
         With forward speed ``u0`` and ``tau > 1/4``: panels per transverse Kelvin wavelength
         ``2 pi u0^2 / g`` at least, but panels at most three times finer than the ring waves
-        need (0: mesh for the ring and incident waves only, as the seed's grids do).
-        With fewer than about 4 the upwind scheme treats the unresolved short waves
+        need (0: mesh for the ring and incident waves only, as Yuan, Incecik & Day's (2014) grids
+        do).  With fewer than about 4 the upwind scheme treats the unresolved short waves
         differently on every grid: a heaving hemisphere at ``tau = 0.6`` changed its heave
         damping by 11 % when the control surface moved from one to two wavelengths out; with
         4 or 6 per Kelvin wavelength by 0.2 %.
@@ -293,7 +293,8 @@ class FreeSurfaceMesh:
         return self.free_surface.n_panels + self.control_surface.n_panels
 
     def raised_panels(self) -> PanelMesh:
-        """Free-surface source panels raised by ``sqrt(area)`` above ``z = 0`` (seed 001 s. 4)."""
+        """Free-surface source panels raised by ``sqrt(area)`` above ``z = 0``
+        (Yuan, Incecik & Day 2014 s. 4)."""
         corners = np.array(self.free_surface.corners)
         corners[..., 2] += np.sqrt(self.free_surface.areas)[:, None]
         faces = np.arange(corners.shape[0] * 4).reshape(-1, 4)

@@ -3,7 +3,7 @@
 The coefficients
 ----------------
 A source density ``sigma_j`` spread uniformly over the flat panel ``j`` induces, at ``x``,
-the potential and velocity (seed 001 eq 38, with its sign and no ``1/(4 pi)``)
+the potential and velocity (Yuan, Incecik & Day 2014 eq 38, with its sign and no ``1/(4 pi)``)
 
     ``phi(x) = sum_j S_j(x) sigma_j``,   ``S_j(x) = int_panel_j dA / |x - xi|``,
     ``grad phi(x) = sum_j grad S_j(x) sigma_j``.
@@ -56,7 +56,7 @@ these defaults and exact integration of every pair.  ``r^2`` of the far pairs is
 
 Images
 ------
-The Green function may carry images (seed 001 eq 39), applied to every panel:
+The Green function may carry images (Yuan, Incecik & Day 2014 eq 39), applied to every panel:
 
 - the seabed ``z = -h``: the image ``z -> -2h - z``, sign ``+1`` (eq 39);
 - the free surface ``z = 0``: ``z -> -z``, sign ``+1`` (rigid lid, the zero-frequency limit:
@@ -85,7 +85,7 @@ The Neumann problem
 -------------------
 For a rigid body moving in mode ``k`` (generalised normal ``n_k``,
 :meth:`PanelMesh.rigid_body_modes`), at the panel centroids ``x_i`` approached from the fluid:
-either the source distribution of seed 001 (eq 38-41),
+either the source distribution of Yuan, Incecik & Day 2014 (eq 38-41),
 
     ``-2 pi sigma_i + sum_j (dS_ij / dn_i) sigma_j = n_k,i``,   ``phi = S sigma``,
 
@@ -184,7 +184,8 @@ class ImageSystem:
         Image in ``z = 0``: none, ``+1`` (rigid lid, zero frequency: the double body) or
         ``-1`` (``phi = 0`` on ``z = 0``, infinite frequency).
     depth_m : float, optional
-        Water depth ``h``: image in the seabed ``z = -h`` with sign ``+1`` (seed 001 eq 39).
+        Water depth ``h``: image in the seabed ``z = -h`` with sign ``+1``
+        (Yuan, Incecik & Day 2014 eq 39).
     n_periods : int
         Periods of the series when both mirrors are present (see the module notes).
     """
@@ -677,16 +678,16 @@ def rigid_body_added_mass(mesh: PanelMesh, images: ImageSystem | None = None, *,
                           influence: InfluenceMatrices | None = None) -> RigidBodySolution:
     """Added masses of the rigid-body modes in a frequency-independent limit.
 
-    Each body moves in each of its six modes with the others fixed (seed 001 eq 4-7, no
-    waves: unbounded fluid, a wall, a rigid lid or ``phi = 0`` on ``z = 0``, see
+    Each body moves in each of its six modes with the others fixed (Yuan, Incecik & Day 2014 eq 4-7,
+    no waves: unbounded fluid, a wall, a rigid lid or ``phi = 0`` on ``z = 0``, see
     :class:`ImageSystem`).  Two discretisations of the same problem, at the panel centroids
     ``x_i`` approached from the fluid, for the generalised normals ``n_k``:
 
-    - ``"source"`` (seed 001 eq 38-41): ``-2 pi sigma_i + sum_j (dS_ij/dn_i) sigma_j = n_k,i``,
-      then ``phi = S sigma``.  Flat panels miss the surface's curvature on their own panel,
-      which leaves an error of first order in the panel size on curved bodies (about
-      ``rho_p / (4 R)`` in the normal velocity for a panel of equivalent radius ``rho_p`` on
-      a sphere of radius ``R``);
+    - ``"source"`` (Yuan, Incecik & Day 2014 eq 38-41):
+      ``-2 pi sigma_i + sum_j (dS_ij/dn_i) sigma_j = n_k,i``, then ``phi = S sigma``.  Flat panels
+      miss the surface's curvature on their own panel, which leaves an error of first order in the
+      panel size on curved bodies (about ``rho_p / (4 R)`` in the normal velocity for a panel of
+      equivalent radius ``rho_p`` on a sphere of radius ``R``);
     - ``"direct"`` (Green's second identity, the potential as unknown):
       ``2 pi phi_i - sum_j D_ij phi_j = -sum_j S_ij n_k,j``, which is second order
       (the dipole matrix ``D`` sums exactly to ``-4 pi`` over a closed polyhedron).

@@ -5,8 +5,8 @@ The Green function
 ------------------
 With a rigid lid at ``z = 0`` (the zero-Froude-number free surface) and the seabed at
 ``z = -h``, both impermeable, a unit source at ``xi = (xi, eta, zeta)`` has the potential of
-its images in both planes (seed 001 eq 39 for the seabed, the lid's image alike), two lattices
-of period ``2 h`` (images at ``zeta + 2 n h`` and ``-zeta + 2 n h``):
+its images in both planes (Yuan, Incecik & Day 2014 eq 39 for the seabed, the lid's image alike),
+two lattices of period ``2 h`` (images at ``zeta + 2 n h`` and ``-zeta + 2 n h``):
 
     ``G = sum_{Z = z - zeta, z + zeta} sum_n [1 / sqrt(R^2 + (Z + 2 n h)^2) - 1 / (2 |n| h)]``
 

@@ -9,11 +9,11 @@ still water level, so the wetted surface of a floating body lies in ``z <= 0``.
 
 Normal convention.  The vertices of a face run counter-clockwise seen from the fluid, so that
 the right-hand rule gives the unit normal ``n`` pointing *out of the body, into the fluid*
-(the convention of WAMIT's GDF files and of Capytaine).  Seed 001 (Yuan et al., eq 4-7) uses
+(the convention of WAMIT's GDF files and of Capytaine).  Yuan, Incecik & Day 2014 (eq 4-7) use
 the opposite, inward normal; with ours the body condition keeps its form
 ``d phi/dn = V . n`` and the hydrodynamic force is ``F = -int p n dS``, so that for a
 potential ``phi_j`` of unit velocity in mode ``j`` the added mass is
-``A_ij = -rho int phi_j n_i dS`` (seed 001 eq 31 with ``n -> -n``).
+``A_ij = -rho int phi_j n_i dS`` (Yuan, Incecik & Day 2014 eq 31 with ``n -> -n``).
 
 Panels that are not planar (four vertices off one plane) are replaced, as by Hess & Smith
 (1964, section 4), by their projection on the mean plane: the plane through the mean of the
@@ -378,7 +378,7 @@ class PanelMesh:
 
         For body ``b`` (columns ``6b ... 6b+5``): ``(n, (x - x_ref,b) x n)`` on its own panels,
         zero on the others' -- the right-hand sides ``d phi_j / dn = n_j`` of the radiation
-        problems of one body moving with the others fixed (seed 001 eq 4-7).
+        problems of one body moving with the others fixed (Yuan, Incecik & Day 2014 eq 4-7).
 
         Parameters
         ----------

@@ -1,4 +1,5 @@
-"""Rigid-body motions of one or more floating bodies in regular waves (seed 001 eq 35-36, 42).
+"""Rigid-body motions of one or more floating bodies in regular waves
+(Yuan, Incecik & Day 2014 eq 35-36, 42).
 
 Mass properties (:class:`RigidBody`)
 ------------------------------------
@@ -45,7 +46,7 @@ integrated on each flat panel by the edge-midpoint rule (exact for quadratics,
 Motions (:func:`solve_motions`)
 -------------------------------
 With the time dependence ``exp(-i omega t)`` of :mod:`solver.panel.coefficients`, the coupled
-equations of all bodies (seed 001 eq 35-36; the paper's ``+ i omega B`` belongs to
+equations of all bodies (Yuan, Incecik & Day 2014 eq 35-36; the paper's ``+ i omega B`` belongs to
 ``exp(+i omega t)``) are, for ``n = 6 nb`` modes,
 
     ``[-omega^2 (M + M_add + A(omega)) - i omega (B(omega) + B_add + B_v(omega)) + C + C_add]
@@ -53,10 +54,10 @@ equations of all bodies (seed 001 eq 35-36; the paper's ``+ i omega B`` belongs 
 
 with ``M`` and ``C`` block-diagonal (one 6 x 6 block per body), ``A`` and ``B`` the full
 ``n x n`` hydrodynamic matrices with the interaction blocks ``A^ab``, ``B^ab`` (eq 29-32),
-``M_add``, ``B_add``, ``C_add`` additional inertia, damping and restoring (seed 001 Table 3:
-model set-up corrections; moorings, springs; given dimensional), and ``B_v`` an equivalent
+``M_add``, ``B_add``, ``C_add`` additional inertia, damping and restoring (Yuan, Incecik & Day 2014
+Table 3: model set-up corrections; moorings, springs; given dimensional), and ``B_v`` an equivalent
 linear viscous roll damping set from a fraction ``kappa`` of the critical roll damping
-(seed 001 eq 42):
+(Yuan, Incecik & Day 2014 eq 42):
 
     ``kappa = (B44 + B44v) / (2 sqrt((I44 + A44) C44))``   ->
     ``B44v(omega) = 2 kappa sqrt((I44 + A44(omega)) C44) - B44(omega)``
@@ -411,7 +412,8 @@ def solve_motions(coefficients: WaveCoefficients, bodies, *, mesh: PanelMesh | N
                   hydrostatic_stiffness_matrix=None, restrained: Sequence[str] = (),
                   additional_mass=None, additional_damping=None, additional_stiffness=None,
                   roll_damping_fraction=None) -> MotionResponse:
-    """Coupled rigid-body motions in regular waves (seed 001 eq 35-36; module notes).
+    """Coupled rigid-body motions in regular waves
+    (Yuan, Incecik & Day 2014 eq 35-36; module notes).
 
     ``[-omega^2 (M + M_add + A) - i omega (B + B_add + B_v) + C + C_add] eta = F_exc``, solved
     for every frequency and heading at once, restrained modes removed.
@@ -436,8 +438,8 @@ def solve_motions(coefficients: WaveCoefficients, bodies, *, mesh: PanelMesh | N
         of shape (n, n) or (nw, n, n), or a mapping ``{body name: (6, 6) or (nw, 6, 6)}`` of
         each body's own block.
     roll_damping_fraction : float, sequence or mapping, optional
-        ``kappa`` of seed 001 eq 42 (>= 0): one number for every body, one per body (None
-        for none), or ``{body name: kappa}``.
+        ``kappa`` of Yuan, Incecik & Day 2014 eq 42 (>= 0): one number for every body, one per body
+        (None for none), or ``{body name: kappa}``.
 
     Returns
     -------

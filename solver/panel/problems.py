@@ -1,16 +1,16 @@
 """Radiation and diffraction of waves by one or two floating bodies, at zero or forward speed.
 
-Forward speed (seed 001 eq 4-9, 25-28, 40; ``speed_m_s``): the pieces that change are in
-:mod:`solver.panel.forward` -- the m-terms in the body conditions, eq 9's operator on the free
-surface with upwind differences (``S_F D_x``, ``S_F D_xx`` built once per mesh), the
+Forward speed (Yuan, Incecik & Day 2014 eq 4-9, 25-28, 40; ``speed_m_s``): the pieces that change
+are in :mod:`solver.panel.forward` -- the m-terms in the body conditions, eq 9's operator on the
+free surface with upwind differences (``S_F D_x``, ``S_F D_xx`` built once per mesh), the
 Doppler-shifted radiation condition, and ``u0 phi_x`` in the pressure; everything below holds
 with ``omega`` the encounter frequency.
 
-The 3-D Rankine source method of seed 001 (Yuan, Incecik & Day) at ``u0 = 0``: the fluid
+The 3-D Rankine source method of Yuan, Incecik & Day (2014) at ``u0 = 0``: the fluid
 domain is bounded by the bodies' wetted surfaces ``S_B``, the free surface ``S_F`` (``z = 0``,
 truncated), the control surface ``S_C`` (:mod:`solver.panel.freesurface`) and the seabed
-``z = -h``, which the Green function's image takes care of (seed 001 eq 38-39: ``G = 1/r +
-1/r'``, :class:`~solver.panel.influence.ImageSystem` with ``depth_m = h``).  Conventions are
+``z = -h``, which the Green function's image takes care of (Yuan, Incecik & Day 2014 eq 38-39: ``G =
+1/r + 1/r'``, :class:`~solver.panel.influence.ImageSystem` with ``depth_m = h``).  Conventions are
 those of :mod:`solver.panel.coefficients`: time factor ``exp(-i omega t)``, pressure ``p = i
 omega rho phi`` (eq 28 at ``u0 = 0``), force ``F = -int p n dS`` with ``n`` out of the body into
 the fluid, radiation force ``F_i = (omega^2 A_ij + i omega B_ij) eta_j``.
@@ -46,16 +46,16 @@ panel, collocation at the panel centroids:
   the closed boundary add up to ``2 pi`` at every point, and the method converges at second
   order on curved bodies.  Its collocated free surface carries waves 0.6 % too long at 15
   panels per wavelength (1.2 % at 10).
-- ``"source"`` (seed 001 s. 4, eq 38-41): source strengths on the body panels, on the
-  free-surface panels raised by ``sqrt(area)`` above their collocation points on ``z = 0``, and
+- ``"source"`` (Yuan, Incecik & Day 2014 s. 4, eq 38-41): source strengths on the body panels, on
+  the free-surface panels raised by ``sqrt(area)`` above their collocation points on ``z = 0``, and
   on the control surface; ``phi = S sigma``.  The raised sources carry waves with almost no
   numerical dispersion (1e-4), but flat source panels on a curved body converge at first
   order: the added masses of a hemisphere come out about 3 % high at 1000 body panels, 5 % at
-  250, which the direct formulation does not suffer.  With forward speed it is the seed's own
-  scheme: ``phi_x`` analytic (the x-derivative of the source influence, Hess & Smith),
-  ``phi_xx`` by the upwind differences of eq 40 applied to the free surface's potentials
-  ``S_F sigma``, the pressure's ``u0 phi_x`` on the hull analytic too.  Sources raised by
-  ``sqrt(area)`` cannot carry waves a few panels long, and the scattered waves astern of a
+  250, which the direct formulation does not suffer.  With forward speed it is
+  Yuan, Incecik & Day's (2014) own scheme: ``phi_x`` analytic (the x-derivative of the source
+  influence, Hess & Smith), ``phi_xx`` by the upwind differences of eq 40 applied to the free
+  surface's potentials ``S_F sigma``, the pressure's ``u0 phi_x`` on the hull analytic too.  Sources
+  raised by ``sqrt(area)`` cannot carry waves a few panels long, and the scattered waves astern of a
   ship at ``tau > 1/4`` are shorter than the transverse Kelvin wave (``1/2.8`` of it at
   ``tau = 1.1``): with the Kelvin wave at 4 or 8 panels the Wigley III hull's heave at Fn 0.3
   came out 2.20 and 1.73 with 30 x 6 and 40 x 8 hull panels (lambda/L 1.25; 2.06 at 1.5
@@ -225,8 +225,8 @@ def free_surface_condition(omega: float, gravity: float = GRAVITY_M_S2,
                            speed_m_s: float = 0.0) -> float:
     """Coefficient ``C`` of the free-surface condition ``d phi/dn = C phi`` (``n = -z``).
 
-    Seed 001 eq 9, ``g phi_z - omega^2 phi + 2 i omega u0 phi_x + u0^2 phi_xx = 0``, at
-    ``u0 = 0``: ``phi_z = (omega^2 / g) phi``, so ``C = -omega^2 / g``.  The one place where the
+    Yuan, Incecik & Day 2014 eq 9, ``g phi_z - omega^2 phi + 2 i omega u0 phi_x + u0^2 phi_xx = 0``,
+    at ``u0 = 0``: ``phi_z = (omega^2 / g) phi``, so ``C = -omega^2 / g``.  The one place where the
     free-surface condition enters the systems: with forward speed it would return the operator
     ``-(omega^2 - 2 i omega u0 D_x - u0^2 D_xx) / g`` built from the upwind difference
     operators ``D_x``, ``D_xx`` on the free-surface panels (eq 40,
@@ -308,21 +308,21 @@ def radiation_condition_operator(domain: FreeSurfaceMesh, omega: float, wavenumb
 
     The one place where the radiation condition enters the systems:
 
-    - ``"doppler"`` -- seed 001 eq 25-26 with forward speed: the ring wave's local ``k_s`` and
-      rotation ``theta`` (:func:`solver.panel.forward.doppler_condition`, source at the
+    - ``"doppler"`` -- Yuan, Incecik & Day 2014 eq 25-26 with forward speed: the ring wave's local
+      ``k_s`` and rotation ``theta`` (:func:`solver.panel.forward.doppler_condition`, source at the
       domain's centre), and where no scattered wave arrives (``S_c2``) the still-water
       Sommerfeld condition, quiet and non-reflecting; ``"doppler-rest"`` with eq 26 literally,
       ``d phi/dn = 0`` on ``S_c2`` (a wall, which can resonate with the domain); at ``u0 = 0``
       on a circle both are exactly eq 27;
-    - ``"nakos"`` -- with forward speed, the seed's comparison (eq 43, after Nakos 1990): no
-      condition on the control surface (``d phi/dn = 0`` there: Nakos's domain has none, and
-      what reaches it is reflected, as the seed's figs 17-20 show), and the upstream edge of
-      the free surface quiescent, ``(i omega - u0 d/dx) phi = (i omega - u0 d/dx)^2 phi = 0``,
-      which turns eq 9 there into ``d phi/dn = -4 omega^2 phi / g``
-      (:func:`solver.panel.forward.upstream_edge`);
-    - ``"sommerfeld"`` -- seed 001 eq 27, ``d phi/dn_out - i k phi = 0``: ``C = -i k``, local
-      (with forward speed, ``k`` of the encounter frequency: the condition "without the Doppler
-      correction" of the seed's figs 15-16);
+    - ``"nakos"`` -- with forward speed, Yuan, Incecik & Day's (2014) comparison (eq 43, after Nakos
+      1990): no condition on the control surface (``d phi/dn = 0`` there: Nakos's domain has none,
+      and what reaches it is reflected, as Yuan, Incecik & Day's (2014) figs 17-20 show), and the
+      upstream edge of the free surface quiescent,
+      ``(i omega - u0 d/dx) phi = (i omega - u0 d/dx)^2 phi = 0``, which turns eq 9 there into
+      ``d phi/dn = -4 omega^2 phi / g`` (:func:`solver.panel.forward.upstream_edge`);
+    - ``"sommerfeld"`` -- Yuan, Incecik & Day 2014 eq 27, ``d phi/dn_out - i k phi = 0``:
+      ``C = -i k``, local (with forward speed, ``k`` of the encounter frequency: the condition
+      "without the Doppler correction" of Yuan, Incecik & Day's (2014) figs 15-16);
     - ``"cylindrical"`` -- the spreading of a ring wave ``phi ~ H0(kR) ~ exp(i k R)/sqrt(R)``,
       ``d phi/dR = (i k - 1/(2R)) phi`` along the horizontal direction ``e_R`` from the
       domain's centre, projected on the panel: ``C = (e_R . n)(i k - 1/(2R))``, local (on a
@@ -863,11 +863,12 @@ def solve_wave_problems(bodies, omegas, headings=(0.0,), depth_m: float | None =
         formulation ``free_surface.kelvin_panels`` must be at least 12.
     speed_pressure : {"direct", "tuck"}
         How the ``u0 phi_x`` part of the pressure (eq 28) enters the forces: ``"direct"``, the
-        seed's eq 32, ``phi_x`` on the hull (:func:`~solver.panel.forward.surface_gradient_x`);
-        ``"tuck"``, Ogilvie & Tuck's theorem as strip theory (Salvesen, Tuck & Faltinsen 1970)
-        uses it, ``int u0 phi_x n_i dS = u0 int phi m_i dS`` with the m-terms of eq 8 and the
-        waterline integral dropped -- exact for a basis flow tangent to the hull, a slender-body
-        approximation for the uniform stream (they differ where the hull's ends are full).
+        Yuan, Incecik & Day's (2014) eq 32, ``phi_x`` on the hull
+        (:func:`~solver.panel.forward.surface_gradient_x`); ``"tuck"``, Ogilvie & Tuck's theorem as
+        strip theory (Salvesen, Tuck & Faltinsen 1970) uses it,
+        ``int u0 phi_x n_i dS = u0 int phi m_i dS`` with the m-terms of eq 8 and the waterline
+        integral dropped -- exact for a basis flow tangent to the hull, a slender-body approximation
+        for the uniform stream (they differ where the hull's ends are full).
     free_surface_speed : bool
         With forward speed, keep eq 9's speed terms (default).  False leaves eq 9 at the
         encounter frequency only, ``g phi_z - omega_e^2 phi = 0`` -- the approximation of
@@ -1206,7 +1207,7 @@ def _describe(mesh, bands, formulation, condition, depth, speed=0.0,
         f"forward speed {speed:g} m/s (m-terms eq 8, upwind free surface eq 9/40)" \
         if free_surface_speed else \
         f"forward speed {speed:g} m/s (m-terms eq 8; eq 9 at the encounter frequency only)"
-    return (f"Rankine panel method (seed 001) at {at}, {formulation} formulation, "
+    return (f"Rankine panel method (Yuan, Incecik & Day 2014) at {at}, {formulation} formulation, "
             f"{cond}; {mesh.n_panels} body, {span([b.n_free for b in bands])} free-surface "
             f"and {span([b.n_control for b in bands])} control-surface panels in "
             f"{len(bands)} mesh(es); {water}")
@@ -1251,11 +1252,11 @@ def wave_elevation(solution: WaveSolution, points, motions=None, *, incident: bo
                    diffracted: bool = True) -> np.ndarray:
     """Complex wave elevation on ``z = 0``: incident, diffracted and radiated waves.
 
-    Seed 001 eq 37: ``zeta = (i omega phi + u0 phi_x) / g`` (the sign of ``u0 phi_x`` as eq 9
-    and 28 have it, :mod:`solver.panel.forward`) with ``phi = phi_0 + phi_7 + sum_j (-i omega
-    eta_j) psi_j`` per unit wave amplitude, ``omega`` the encounter frequency; with forward
-    speed ``phi_x`` is the central difference of the potentials a hundredth of a panel either
-    side (the incident wave's exactly: its elevation is ``exp(i k (x cos beta + y sin
+    Yuan, Incecik & Day 2014 eq 37: ``zeta = (i omega phi + u0 phi_x) / g`` (the sign of
+    ``u0 phi_x`` as eq 9 and 28 have it, :mod:`solver.panel.forward`) with ``phi = phi_0 + phi_7 +
+    sum_j (-i omega eta_j) psi_j`` per unit wave amplitude, ``omega`` the encounter frequency; with
+    forward speed ``phi_x`` is the central difference of the potentials a hundredth of a panel
+    either side (the incident wave's exactly: its elevation is ``exp(i k (x cos beta + y sin
     beta))``).  In the direct formulation the
     potential at a point ``x`` of the free surface is ``(1/(2 pi)) [sum_j D_xj phi_j - sum_j
     S_xj (d phi/dn)_j]`` (Green's identity on the boundary, which at a collocation point gives

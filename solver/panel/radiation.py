@@ -1,4 +1,5 @@
-"""The Doppler-shifted radiation condition of seed 001, s. 2.3 (Das & Cheung 2012; Yuan et al.).
+"""The Doppler-shifted radiation condition of Yuan, Incecik & Day 2014, s. 2.3
+(after Das & Cheung 2012).
 
 A body advancing at speed ``u0`` in +x and oscillating at the encounter frequency ``omega_e``
 sheds scattered waves; at a point of the control surface seen from the source at polar angle

@@ -1,4 +1,4 @@
-"""Two ships on parallel courses: passing-ship sinkage and trim (Gourlay, seed 000)."""
+"""Two ships on parallel courses: passing-ship sinkage and trim (Gourlay 2009)."""
 
 from solver.passing.dynamics import HeavePitchCoefficients, table2_coefficients
 from solver.passing.encounter import (

@@ -1,4 +1,4 @@
-"""Dynamic heave and pitch through an encounter (seed 000 eq 11-17, Table 2).
+"""Dynamic heave and pitch through an encounter (Gourlay 2009 eq 11-17, Table 2).
 
 Uncoupled heave and pitch about the LCF (valid when the LCF is close to the LCB;
 Bhattacharyya 1978):

@@ -1,6 +1,6 @@
 """Two ships on parallel courses: sinkage and trim of both through the whole encounter.
 
-Seed 000 in full: the pressure on each ship is its own steady field plus the other ship's
+Gourlay 2009 in full: the pressure on each ship is its own steady field plus the other ship's
 (linear superposition, eq 3 head-on and eq 18 overtaking); the vertical force and trim moment
 through time (eq 6-7) give, by hydrostatic balance (eq 8-10, the default), the sinkage at the
 LCF, the trim and the bow and stern sinkage of both ships, each taken in turn as the base ship;

@@ -1,8 +1,8 @@
 """The vertical force and trim moment one ship's pressure field exerts on another.
 
-Linear superposition (Yeung 1978; seed 000 eq 3 and 18): the pressure on the evaluation ship
+Linear superposition (Yeung 1978; Gourlay 2009 eq 3 and 18): the pressure on the evaluation ship
 is its own steady field plus the field of the source ship, which in the source ship's frame is
-the far field of its slender-body source line (seed 000 eq 1), seen from the lateral
+the far field of its slender-body source line (Gourlay 2009 eq 1), seen from the lateral
 distance ``dy`` between the two tracks:
 
     p(x_s) = -rho U_s^2 / (2 pi h beta_s)
@@ -59,7 +59,7 @@ from solver.squat.water import Canal, DredgedChannel, Water
 
 
 def open_far_field_kernel(beta: float, lateral: float):
-    """``K(a) = a / (a^2 + beta^2 dy^2)`` (seed 000 eq 1 off the ship's track)."""
+    """``K(a) = a / (a^2 + beta^2 dy^2)`` (Gourlay 2009 eq 1 off the ship's track)."""
     c2 = (beta * lateral) ** 2
     return lambda a: a / (a * a + c2)
 

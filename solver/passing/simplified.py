@@ -1,4 +1,4 @@
-"""Simplified maximum sinkage of two similar ships passing (seed 000, s. 8, eq 21-27).
+"""Simplified maximum sinkage of two similar ships passing (Gourlay 2009, s. 8, eq 21-27).
 
 For identical hulls, the largest LCF, bow and stern sinkage during a head-on or overtaking
 encounter follow from the steady values and a dimensionless function of the scaled

@@ -1,13 +1,13 @@
 """Hydrostatic balance: from vertical force and trim moment to sinkage and trim.
 
-Quasi-steady balance (seed 000, eq 8-10; Tuck 1966):
+Quasi-steady balance (Gourlay 2009, eq 8-10; Tuck 1966):
 
     Z = -rho g A s_LCF          (8)      M_LCF = rho g I_LCF theta      (9)
 
 with ``A`` the waterplane area and ``I_LCF`` its longitudinal second moment about the LCF
 (eq 10).  Sinkage ``s`` is positive down and trim ``theta`` positive bow-down (radians).  For a
 rigid hull the sinkage anywhere along it is ``s(x) = s_LCF + theta (x - x_LCF)``; at the FP
-that is the bow sinkage, at the AP the stern sinkage (seed 000, s. 4).
+that is the bow sinkage, at the AP the stern sinkage (Gourlay 2009, s. 4).
 """
 
 from __future__ import annotations

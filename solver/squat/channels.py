@@ -1,7 +1,7 @@
 """Kernels of the slender-body pressure field in canals and dredged channels.
 
 All are written relative to the open-water subcritical kernel ``1/a`` of Tuck (1966)
-(seed 000, eq 1 at y = 0), so that the singular part is always integrated exactly by
+(Gourlay 2009, eq 1 at y = 0), so that the singular part is always integrated exactly by
 :func:`solver.squat.kernels.hilbert_matrix` and only smooth remainders need quadrature.
 ``beta = sqrt(1 - Fh^2)`` throughout.
 

@@ -4,7 +4,7 @@ Every vertical force and trim moment in the theory has the form of the double in
 
     I[w] = int w(x) int S'(xi) K(x - xi) dxi dx                                  (*)
 
-over the hull (seed 000, eq 1 and 6-7 with eq 3 or 18 for the pressure), where ``w(x)`` is
+over the hull (Gourlay 2009, eq 1 and 6-7 with eq 3 or 18 for the pressure), where ``w(x)`` is
 the waterline beam ``B(x)`` (force) or ``(x - x_LCF) B(x)`` (moment) and ``K`` a kernel:
 
 - ``K(a) = 1/a`` (principal value) for the ship's own field in open water (eq 1 at y = 0);

@@ -2,7 +2,7 @@
 
 Slender-body theory needs the section-area curve ``S(x)``, its derivative (the strength of the
 line of sources that displaces the flow around the hull) and the waterline beam ``B(x)`` (over
-which the pressure is integrated, seed 000 eq 6-7).  The hull's shape-preserving cubic curves
+which the pressure is integrated, Gourlay 2009 eq 6-7).  The hull's shape-preserving cubic curves
 are sampled at ``n`` equally spaced nodes between the submerged extremities; between the nodes
 ``S`` and ``B`` are then taken as piecewise linear, so that ``S'`` is piecewise constant.  With
 this representation every integral the squat needs is evaluated exactly (see
@@ -56,7 +56,7 @@ class SourceDistribution:
     lcf : float
         Longitudinal centre of flotation, m from the AP.
     waterplane_area, waterplane_inertia : float
-        ``A`` (m^2) and ``I_LCF`` (m^4) of the hull's hydrostatics (seed 000, eq 8-10).
+        ``A`` (m^2) and ``I_LCF`` (m^4) of the hull's hydrostatics (Gourlay 2009, eq 8-10).
     bow_closure_m : float
         Length over which an open forward end was closed (0 when the table closes), m.
     midships : float

@@ -1,6 +1,6 @@
 """Steady squat of one ship in shallow water: slender-body theory.
 
-Subcritical flow (``Fh < 1``; Tuck 1966, seed 000 eq 1 with the passing ship absent): the
+Subcritical flow (``Fh < 1``; Tuck 1966, Gourlay 2009 eq 1 with the passing ship absent): the
 hydrodynamic pressure on the hull is
 
     p(x) = -rho U^2 / (2 pi h beta) PV int S'(xi) K(x - xi) dxi,   beta = sqrt(1 - Fh^2),
@@ -15,7 +15,7 @@ local,
 
 plus, in a canal, the Mach lines reflected from the walls.
 
-Vertical force and bow-down moment about the LCF (seed 000 eq 6-7, written with ``x`` forward):
+Vertical force and bow-down moment about the LCF (Gourlay 2009 eq 6-7, written with ``x`` forward):
 
     Z = int p B dx,      M_LCF = -int p (x - x_LCF) B dx,
 

@@ -119,7 +119,7 @@ class Water:
                              f"must be shallower than the trench ({self.depth_m:g} m)")
 
     def depth_froude(self, speed_m_s: float) -> float:
-        """Depth Froude number ``Fh = U / sqrt(g h)`` (seed 000, eq 2)."""
+        """Depth Froude number ``Fh = U / sqrt(g h)`` (Gourlay 2009, eq 2)."""
         return speed_m_s / math.sqrt(self.gravity_m_s2 * self.depth_m)
 
     def outer_depth_froude(self, speed_m_s: float) -> float | None:

@@ -1,5 +1,5 @@
-"""``/v1/panel-cases``: the bundled two-ship wave cases of seed 001 section 5, and ready
-``POST /v1/panel-runs`` bodies that rerun them."""
+"""``/v1/panel-cases``: the bundled two-ship wave cases of Yuan, Incecik & Day 2014 section 5, and
+ready ``POST /v1/panel-runs`` bodies that rerun them."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ free-surface truncation) and what it assumes."""
 
 
 @router.get("/panel-cases", response_model=PanelCaseListOut,
-            summary="The bundled two-ship wave cases of seed 001 (section 5)",
+            summary="The bundled two-ship wave cases of Yuan, Incecik & Day 2014 (section 5)",
             dependencies=[Depends(require_scope("read"))])
 def read_panel_cases() -> dict:
     return {"cases": list_cases()}

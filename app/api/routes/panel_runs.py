@@ -42,8 +42,8 @@ POST_DESCRIPTION = """Queue a 3-D panel computation (job kind `panel_run`).
 
 `"problem": "waves"`: one or two ships (`ships`: hull, centre of gravity `lcg_m` from the AP
 and `vcg_m` above the waterline, `radii_of_gyration`, `restrained_dofs`,
-`roll_damping_fraction` of critical, seed 001 eq 42) in regular waves, at zero speed or with
-the common forward speed `speed_kn` (head to beam seas; encounter frequencies, m-terms, eq 9
+`roll_damping_fraction` of critical, Yuan, Incecik & Day 2014 eq 42) in regular waves, at zero speed
+or with the common forward speed `speed_kn` (head to beam seas; encounter frequencies, m-terms, eq 9
 with upwind differences, the Doppler-shifted radiation condition eq 25-26 by default:
 `radiation_condition`), `depth_m` (absent: deep water), `separation_m` and
 `longitudinal_offset_m` of the second ship, `headings_deg`, and `frequencies_rad_s` (wave
@@ -165,8 +165,8 @@ def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
 @router.get("/panel-runs/{run_id}/waves.{fmt}", summary="The wave pattern of a finished wave "
             "run: Re(zeta)/zeta_a around the ships at one heading and frequency",
             description="Filled contours of the total wave elevation (incident, diffracted and "
-            "radiated with the computed motions, seed 001 eq 37) per unit wave amplitude, "
-            "the snapshot at t = 0, over the control circle; waterlines drawn.",
+            "radiated with the computed motions, Yuan, Incecik & Day 2014 eq 37) per unit wave "
+            "amplitude, the snapshot at t = 0, over the control circle; waterlines drawn.",
             responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}},
                        409: {"model": ErrorResponse, "description": "Not done yet."}})
 def plot_panel_run_waves(
