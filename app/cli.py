@@ -613,7 +613,7 @@ def _follow_job(where: str, headers: dict, timeout_s: float, progress, what: str
 
     deadline, interval = time.monotonic() + timeout_s, 0.2
     while True:
-        state = _service_http(where, headers=headers)
+        state = _service_http(f"{where}?limit=1", headers=headers)  # the cases come as CSV
         progress(float(state.get("progress") or 0.0), state.get("message"))
         if state["status"] in BATCH_FINAL_STATUSES:
             break

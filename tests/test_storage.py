@@ -41,7 +41,7 @@ from app.models import ApiKey, Base, Encounter, Job, Ship
 from tests.conftest import BACKENDS
 
 TABLES = {"api_keys", "encounters", "jobs", "ships", "ukc_checks", "workers",
-          "readiness_probe", "encounter_owners", "ukc_check_owners"}
+          "readiness_probe", "encounter_owners", "ukc_check_owners", "job_results"}
 BASE_TIME = datetime(2024, 3, 1, tzinfo=UTC)
 
 
@@ -90,7 +90,7 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert current_revision(database_url) is None
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == head_revision() == "0006_tenancy"
+    assert current_revision(database_url) == head_revision() == "0007"
     assert {"result", "request_hash", "enqueued_at", "tenant", "cases"} <= {
         c["name"] for c in _columns(database_url, "jobs")}
 
@@ -98,6 +98,8 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert not {"tenant", "cases"} & {c["name"] for c in _columns(database_url, "jobs")}
     assert "tenant" not in {c["name"] for c in _columns(database_url, "api_keys")}
     assert not {"encounter_owners", "ukc_check_owners"} & table_names(database_url)
+    assert "job_results" not in table_names(database_url)
+    assert "workers" in table_names(database_url)
     downgrade_database(database_url, "0004")
     assert "enqueued_at" not in {c["name"] for c in _columns(database_url, "jobs")}
     assert not {"workers", "readiness_probe"} & table_names(database_url)
@@ -114,7 +116,7 @@ def test_upgrade_downgrade_upgrade(database_url):
 
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == "0006_tenancy"
+    assert current_revision(database_url) == "0007"
 
 
 def _columns(database_url: str, table: str) -> list[dict]:

@@ -248,10 +248,14 @@ def test_a_panel_run_another_tenant_finished_is_copied_into_a_done_job_of_ones_o
     from app.db.engine import session_scope
 
     first = api.post("/v1/panel-runs", headers=key("ca"), json=panel_run(67.0)).json()
+    from app.services.job_results import split_result
+
     result = {"problem": "encounter", "panel": {"ships": []}, "marker": 42}
+    summary, chunks = split_result("panel_run", first["id"], result)
     with session_scope(api.app.state.engine) as session:  # as a worker finishing it would
         job = repository.get_job(session, first["id"])
-        job.status, job.progress, job.result = "done", 1.0, result
+        job.status, job.progress, job.result = "done", 1.0, summary
+        repository.replace_job_results(session, first["id"], chunks)
     theirs = api.post("/v1/panel-runs", headers=key("cb"), json=panel_run(67.0))
     assert theirs.status_code == 202, theirs.text
     copy_ = theirs.json()
@@ -259,6 +263,13 @@ def test_a_panel_run_another_tenant_finished_is_copied_into_a_done_job_of_ones_o
     assert copy_["status"] == "done" and copy_["result_ref"] == f"/v1/panel-runs/{copy_['id']}"
     read = api.get(f"/v1/panel-runs/{copy_['id']}", headers=key("rb")).json()
     assert read["result"]["marker"] == 42
+    assert chunks and "marker" not in summary      # the document lives in job_results ...
+    from sqlalchemy import func, select
+
+    from app.models import JobResult
+    with session_scope(api.app.state.engine) as session:   # ... and was copied with the job
+        assert session.scalar(select(func.count()).select_from(JobResult).where(
+            JobResult.job_id == copy_["id"])) == len(chunks)
     assert api.get(f"/v1/panel-runs/{first['id']}", headers=key("rb")).status_code == 404
     assert api.get(f"/v1/panel-runs/{copy_['id']}", headers=key("ra")).status_code == 404
     # a done job holds no quota: bravo's list has it, its queue is empty

@@ -4,6 +4,7 @@ from app.models.api_key import API_KEY_SCOPES, ApiKey
 from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
+from app.models.job_result import JobResult
 from app.models.ship import Ship
 from app.models.tenant import (
     DEFAULT_TENANT,
@@ -25,6 +26,7 @@ __all__ = [
     "EncounterOwner",
     "JOB_STATUSES",
     "Job",
+    "JobResult",
     "READINESS_PROBE_ID",
     "ReadinessProbe",
     "Ship",
