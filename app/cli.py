@@ -880,7 +880,9 @@ def check(
     preset: Annotated[str | None, typer.Option(help="Policy preset.")] = None,
     squat_method: Annotated[str, typer.Option("--squat", help="slender_body, envelope or an "
                                               "empirical formula.")] = "slender_body",
-    motions: Annotated[str, typer.Option(help="fast or dvk.")] = "fast",
+    motions: Annotated[str, typer.Option(help="fast (strip theory in the water depth), "
+                                         "strip_theory, closed_form or dvk (panel: use a "
+                                         "request file with methods.wave_run_id).")] = "fast",
     as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
 ):
     from app.schemas.ukc import UkcCheckRequest

@@ -194,7 +194,16 @@ class PolicySpec(RequestModel):
 
 class MethodsSpec(RequestModel):
     squat: str = Field("slender_body", description="One of: " + ", ".join(SQUAT_METHODS))
-    motions: str = Field("fast", description="One of: " + ", ".join(MOTION_METHODS))
+    motions: str = Field("fast", description="One of: " + ", ".join(MOTION_METHODS) + ". "
+                         "fast: heave and pitch by strip theory with the sections' coefficients "
+                         "in the water depth, roll by the closed form; strip_theory: the same, "
+                         "refused where the hull cannot be cut into strips; closed_form: "
+                         "Jensen, Mansour & Olsen 2004; panel: the RAOs of a finished 3-D wave "
+                         "run of this ship (wave_run_id); dvk: the Finnish calculator's "
+                         "regular-wave allowance.")
+    wave_run_id: str | None = Field(None, min_length=1, max_length=64, description=(
+        "motions panel: the id of a finished wave run (POST /v1/panel-runs, problem waves) of "
+        "this ship; its heave, pitch and roll RAOs are used (run once, check many times)."))
 
     @model_validator(mode="after")
     def _known(self):
@@ -202,6 +211,8 @@ class MethodsSpec(RequestModel):
             raise ValueError(f"squat must be one of {', '.join(SQUAT_METHODS)}")
         if self.motions not in MOTION_METHODS:
             raise ValueError(f"motions must be one of {', '.join(MOTION_METHODS)}")
+        if (self.motions == "panel") != (self.wave_run_id is not None):
+            raise ValueError("wave_run_id is given with motions panel, and only then")
         return self
 
 

@@ -38,6 +38,7 @@ from app.services.job_results import (
     Part,
     iter_part,
     json_with,
+    load_job,
     part_info,
     read_part,
     register_splitter,
@@ -50,6 +51,7 @@ from app.services.panel_waves import (
 )
 from app.services.ships import resolve_stored_ships
 from app.services.squat import build_water
+from solver.constants import KNOT_M_S
 from solver.errors import InputError
 from solver.panel.encounter import MeshDensity, check_panel_encounter, panel_encounter
 
@@ -302,3 +304,64 @@ def panel_dataset(engine, job: Job) -> tuple[Iterator[bytes], int] | None:
         return None
     data = base64.b64decode(encoded)
     return iter([data]), len(data)
+
+
+WAVE_RUN_LENGTH_TOLERANCE = 0.02
+"""A wave run serves a check of a ship whose Lpp is within this fraction of the run's."""
+
+
+def readable_wave_run(engine, run_id: str, tenant: str | None) -> Job:
+    """The panel run ``run_id`` if ``tenant`` (``None``: any) may read it, else an
+    ``InputError`` on ``methods.wave_run_id`` (checked before a UKC check is looked up in the
+    shared cache: a check on another tenant's wave run is not served to this one)."""
+    job = load_job(engine, run_id, JOB_KIND, with_payload=False, tenant=tenant)
+    if job is None:
+        raise InputError("methods.wave_run_id", f"no panel run {run_id!r}")
+    return job
+
+
+def wave_run_raos(engine, run_id: str, tenant: str | None, hull, depth_m: float):
+    """The heave, pitch and roll RAOs of the first ship of the finished wave run ``run_id``
+    (one ``tenant`` may read, when given) for a UKC check of ``hull`` in ``depth_m``: a
+    :class:`solver.seakeeping.RaoTable` and notes on what differs between the run and the
+    check (its depth, draft).
+
+    Raises
+    ------
+    InputError
+        On ``methods.wave_run_id``: no such run, not done, not a wave run, no motions, or a
+        run of another ship.
+    """
+    from solver.panel.dataset import load_netcdf
+    from solver.seakeeping.raos import rao_table_from_dataset
+
+    field = "methods.wave_run_id"
+    readable_wave_run(engine, run_id, tenant)
+    job = load_job(engine, run_id, JOB_KIND, tenant=tenant)
+    if job.status != "done" or job.result is None:
+        raise InputError(field, f"the wave run is {job.status}: its RAOs are there once it is "
+                         "done")
+    if (job.payload or {}).get("problem") != "waves":
+        raise InputError(field, "the panel run is an encounter, not a wave run")
+    dataset = panel_dataset(engine, job)
+    if dataset is None:
+        raise InputError(field, "the wave run has no dataset")
+    ds = load_netcdf(b"".join(dataset[0]))
+    request = PanelWavesRequest.model_validate(job.payload["request"], strict=False)
+    run_hull = build_hull(request.ships[0].hull, field)
+    if abs(run_hull.lpp_m - hull.lpp_m) > WAVE_RUN_LENGTH_TOLERANCE * hull.lpp_m:
+        raise InputError(field, f"the wave run is of another ship (Lpp {run_hull.lpp_m:.2f} m "
+                         f"against this ship's {hull.lpp_m:.2f} m)")
+    table = rao_table_from_dataset(ds, body=0, x_offset_m=run_hull.submerged_midships_m,
+                                   source=f"3-D panel wave run {run_id}")
+    notes = [f"methods.motions panel: RAOs of wave run {run_id} (at "
+             f"{table.speed_m_s / KNOT_M_S:.1f} kn)"]
+    run_depth = float(ds.attrs.get("water_depth_m", float("inf")))
+    if not abs(run_depth - depth_m) <= 0.05 * depth_m:
+        notes.append(f"the wave run was solved in {run_depth:.2f} m of water, the check is in "
+                     f"{depth_m:.2f} m: its RAOs are used as they are")
+    run_draft, draft = run_hull.max_keel_depth_m, hull.max_keel_depth_m
+    if abs(run_draft - draft) > 0.03 * draft:
+        notes.append(f"the wave run's draft ({run_draft:.2f} m) differs from the check's "
+                     f"({draft:.2f} m): its RAOs are used as they are")
+    return table, notes

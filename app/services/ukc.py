@@ -15,7 +15,7 @@ from app.services.hulls import build_hull
 from app.services.ships import NotFound, resolve_stored_ships
 from app.services.squat import build_water
 from solver.constants import knots_to_m_s
-from solver.errors import SolverError
+from solver.errors import InputError, SolverError
 from solver.hull import OffsetsTable
 from solver.ukc import (
     POLICY_PRESETS,
@@ -78,9 +78,12 @@ def sea_state(waves, depth_m: float):
     return SeaState(components=components, depth_m=depth_m)
 
 
-def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[UkcCase, list]:
+def build_case(request: UkcCheckRequest, depth_m: float | None = None,
+               wave_runs=None) -> tuple[UkcCase, list]:
     """The solver's case of a resolved request (optionally at another water depth) and the
-    defaults the request left to the check."""
+    defaults the request left to the check; ``wave_runs(run_id, hull, depth_m)`` gives the
+    RAO table of a wave run and its notes (``methods.motions`` ``panel``:
+    :func:`app.services.panel_runs.wave_run_raos`)."""
     defaults: list[str] = []
     s = request.ship
     hull = build_hull(s.hull)
@@ -120,13 +123,19 @@ def build_case(request: UkcCheckRequest, depth_m: float | None = None) -> tuple[
     waves = None
     if request.waves is not None and any(c.significant_height_m > 0
                                          for c in request.waves.all_components()):
-        waves = sea_state(request.waves, depth) if request.methods.motions == "fast" else \
+        waves = sea_state(request.waves, depth) if request.methods.motions != "dvk" else \
             _DvkSea(tuple(request.waves.all_components()))
+    raos = None
+    if request.methods.motions == "panel":
+        if wave_runs is None:
+            raise InputError("methods.wave_run_id", "wave runs cannot be read here")
+        raos, run_warnings = wave_runs(request.methods.wave_run_id, hull, depth)
+        defaults.extend(run_warnings)
     case = UkcCase(ship=ship, site=site, policy=build_policy(request.policy), waves=waves,
                    heel=heel, passing=passing,
                    allowances_m=tuple(sorted(request.allowances_m.items())),
                    methods=Methods(squat=request.methods.squat,
-                                   motions=request.methods.motions))
+                                   motions=request.methods.motions, raos=raos))
     return case, defaults
 
 
@@ -137,8 +146,9 @@ class _DvkSea:
         self.components = components
 
 
-def compute_check(request: UkcCheckRequest) -> dict:
-    """The answer to a resolved ``POST /v1/ukc-checks`` (without ``id``/``cached``).
+def compute_check(request: UkcCheckRequest, wave_runs=None) -> dict:
+    """The answer to a resolved ``POST /v1/ukc-checks`` (without ``id``/``cached``);
+    ``wave_runs`` as :func:`build_case`.
 
     Raises
     ------
@@ -148,7 +158,7 @@ def compute_check(request: UkcCheckRequest) -> dict:
         returned or stored, :func:`app.services.finite.ensure_finite`).
     """
     start = time.perf_counter()
-    case, defaults = build_case(request)
+    case, defaults = build_case(request, wave_runs=wave_runs)
     built = time.perf_counter()
     result = check_ukc(case)
     checked = time.perf_counter()
@@ -260,10 +270,12 @@ def through_cache(session_factory, request, kind: str, canonical, compute,
 
 def check_through_cache(session_factory, request: UkcCheckRequest,
                         api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
-                        ships_of: str | None = None) -> tuple[dict, bool]:
-    """``POST /v1/ukc-checks`` through the cache (:func:`through_cache`)."""
+                        ships_of: str | None = None, wave_runs=None) -> tuple[dict, bool]:
+    """``POST /v1/ukc-checks`` through the cache (:func:`through_cache`); ``wave_runs`` as
+    :func:`build_case`."""
     fields = ("ship",) + (("other",) if request.other else ())
-    return through_cache(session_factory, request, "point", canonical_check, compute_check,
+    return through_cache(session_factory, request, "point", canonical_check,
+                         lambda resolved: compute_check(resolved, wave_runs=wave_runs),
                          fields, api_key_id, tenant=tenant, ships_of=ships_of)
 
 

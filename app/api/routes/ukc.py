@@ -17,6 +17,7 @@ from app.jobs.service import Quota
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.transit import TransitJobOut, TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
+from app.services.panel_runs import readable_wave_run, wave_run_raos
 from app.services.plots import FORMATS, render, transit_figure
 from app.services.ships import NotFound
 from app.services.transit import (
@@ -39,10 +40,13 @@ router = APIRouter(prefix="/v1", tags=["ukc"], responses=ERROR_RESPONSES)
 def post_ukc_check(body: UkcCheckRequest, request: Request,
                    principal: Annotated[Principal, Depends(require_scope("compute"))]):
     engine = request.app.state.engine
-    answer, created = check_through_cache(lambda: session_scope(engine), body,
-                                          api_key_id=principal.key_id,
-                                          tenant=principal.tenant,
-                                          ships_of=principal.visible_tenant)
+    if body.methods.wave_run_id is not None:
+        readable_wave_run(engine, body.methods.wave_run_id, principal.visible_tenant)
+    answer, created = check_through_cache(
+        lambda: session_scope(engine), body, api_key_id=principal.key_id,
+        tenant=principal.tenant, ships_of=principal.visible_tenant,
+        wave_runs=lambda run_id, hull, depth: wave_run_raos(
+            engine, run_id, principal.visible_tenant, hull, depth))
     count_cache(hit=not created)
     return json_response(answer, status_code=201 if created else 200)
 
