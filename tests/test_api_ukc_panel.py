@@ -131,3 +131,14 @@ def test_the_service_function_reads_only_the_tenants_runs(run):
     assert table.source.endswith(run_id) and notes
     with pytest.raises(Exception, match="no panel run"):
         wave_run_raos(client.app.state.engine, run_id, "other", hull, 1.2)
+
+
+@pytest.mark.parametrize(("motions", "method"), [
+    ("fast", "strip_theory"), ("strip_theory", "strip_theory"),
+    ("closed_form", "closed_form"), ("dvk", "dvk")])
+def test_every_motion_method_reaches_its_own_allowance(run, motions, method):
+    client, _ = run
+    answer = client.post("/v1/ukc-checks", json=_check(None, motions), headers=KEYS)
+    assert answer.status_code in (200, 201), answer.text        # 200: cached by another test
+    wave = answer.json()["allowances"]["wave_motion"]
+    assert wave["method"].startswith(method) and wave["value_m"] > 0.0
