@@ -9,6 +9,8 @@ motions of :mod:`solver.seakeeping` evaluate it at hundreds of frequencies per c
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from solver.constants import GRAVITY_M_S2
@@ -61,3 +63,47 @@ def wavelength(period_s, depth_m: float | None, gravity: float = GRAVITY_M_S2) -
     """Wavelength ``2 pi / k`` of waves of period ``period_s`` (s) in depth ``depth_m``, m."""
     period = np.asarray(period_s, dtype=float)
     return 2.0 * np.pi / wavenumber(2.0 * np.pi / period, depth_m, gravity)
+
+
+def evanescent_wavenumbers(k_deep, depth_m: float, count: int) -> np.ndarray:
+    """The evanescent roots ``k_n`` of ``k tan(k h) = -K`` (``K = omega^2/g``), one in each
+    ``((n - 1/2) pi/h, n pi/h)``, ``n = 1..count``: the vertical modes ``cos k_n (z + h)``
+    of the finite-depth eigenfunction expansions (John 1950).
+
+    Bisection on ``f(x) = x sin x + K h cos x`` (``x = k h``; continuous, of opposite signs
+    at the ends of each interval), vectorised over every ``K`` and mode; 60 halvings reach
+    double precision.
+
+    Parameters
+    ----------
+    k_deep : array_like
+        ``K = omega^2 / g``, rad/m (>= 0).
+    depth_m : float
+        ``h``, m.
+    count : int
+        Number of roots.
+
+    Returns
+    -------
+    ndarray
+        Shape ``np.shape(k_deep) + (count,)``, rad/m.
+    """
+    h = float(depth_m)
+    nu_h = np.asarray(k_deep, dtype=float) * h
+    m = np.arange(1, int(count) + 1, dtype=float)
+    lo = np.broadcast_to((m - 0.5) * math.pi, nu_h.shape + m.shape).copy()
+    hi = np.broadcast_to(m * math.pi, lo.shape).copy()
+    nh = nu_h[..., None]
+
+    def f(x):
+        return x * np.sin(x) + nh * np.cos(x)
+
+    f_lo = f(lo)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        f_mid = f(mid)
+        same = np.sign(f_mid) == np.sign(f_lo)
+        lo = np.where(same, mid, lo)
+        f_lo = np.where(same, f_mid, f_lo)
+        hi = np.where(same, hi, mid)
+    return 0.5 * (lo + hi) / h

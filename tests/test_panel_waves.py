@@ -36,6 +36,7 @@ import pytest
 from matplotlib.path import Path
 from scipy.special import h1vp, hankel1, jv, jvp, kv, kvp
 
+from solver.dispersion import evanescent_wavenumbers
 from solver.errors import InputError
 from solver.hull.library import library_hull, library_names
 from solver.panel import (
@@ -50,7 +51,6 @@ from solver.panel.freesurface import FreeSurfaceOptions, free_surface_mesh, wate
 from solver.panel.problems import (
     EigenfunctionCondition,
     _combine,
-    _evanescent_wavenumbers,
     estimate_memory_bytes,
     haskind_excitation,
     plan_wave_meshes,
@@ -298,7 +298,7 @@ def test_eigenfunction_condition_on_outgoing_modes():
     for m in (0, 1, 3):
         mode = np.exp(1j * m * theta) * z0
         assert error(hankel1(m, k * radius) * mode, -k * h1vp(m, k * radius) * mode) < 0.03
-    k1 = float(_evanescent_wavenumbers(big_k, h, 1)[0])
+    k1 = float(evanescent_wavenumbers(big_k, h, 1)[0])
     assert k1 * math.tan(k1 * h) == pytest.approx(-big_k, rel=1e-9)
     mode = np.cos(2 * theta) * (np.sin(k1 * (top + h)) - np.sin(k1 * (bottom + h))) / k1 \
         / (top - bottom)

@@ -121,6 +121,7 @@ from scipy.sparse import diags
 from scipy.special import hankel1e, kve
 
 from solver.constants import FREQUENCY_RANGE_RAD_S, GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
+from solver.dispersion import evanescent_wavenumbers
 from solver.errors import InputError
 from solver.panel.coefficients import WaveCoefficients
 from solver.panel.forward import (
@@ -416,7 +417,7 @@ def _eigenfunction_condition(domain: FreeSurfaceMesh, big_k: float, k0: float, d
     m_max = max(1, n_cols // 2)
     orders = np.arange(-m_max, m_max + 1)
     n_depth = n_rows
-    kn = _evanescent_wavenumbers(big_k, depth, n_depth - 1)
+    kn = evanescent_wavenumbers(big_k, depth, n_depth - 1)
     # depth: Galerkin projection on the orthogonal Z_0 = cosh(k (z + h)) / cosh(k h) and
     # Z_n = cos(k_n (z + h)), with exact row integrals
     top, bottom = levels[:-1], levels[1:]
@@ -449,27 +450,6 @@ def _eigenfunction_condition(domain: FreeSurfaceMesh, big_k: float, k0: float, d
     angular = np.einsum("cm,mn,mu->cun", average_angle, lam, project_angle)
     return EigenfunctionCondition(angular, integral / height[:, None],
                                   (integral / norm[None, :]).T)
-
-
-def _evanescent_wavenumbers(big_k: float, depth: float, count: int) -> np.ndarray:
-    """Roots ``k_n`` of ``k tan(k h) = -K`` in ``((n - 1/2) pi/h, n pi/h)``, n = 1..count."""
-    if count <= 0:
-        return np.zeros(0)
-    n = np.arange(1, count + 1)
-    lo = (n - 0.5) * math.pi / depth
-    hi = n * math.pi / depth
-
-    def f(x):
-        return x * np.sin(x * depth) + big_k * np.cos(x * depth)
-    f_lo = f(lo)
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        f_mid = f(mid)
-        same = np.sign(f_mid) == np.sign(f_lo)
-        lo = np.where(same, mid, lo)
-        f_lo = np.where(same, f_mid, f_lo)
-        hi = np.where(same, hi, mid)
-    return 0.5 * (lo + hi)
 
 
 def _hankel_ratio(m: np.ndarray, x: float) -> np.ndarray:

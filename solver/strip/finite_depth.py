@@ -62,7 +62,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
-from solver.dispersion import wavenumber
+from solver.dispersion import evanescent_wavenumbers, wavenumber
 from solver.errors import InputError
 from solver.strip.sections import SectionCoefficients
 from solver.validation import finite_vector, positive
@@ -75,32 +75,6 @@ MAX_NU_H = 300.0
 
 _BOTTOM_POINTS = 12
 _WALL_POINTS = 6
-
-
-def _evanescent_roots(nu_h: np.ndarray, n_modes: int) -> np.ndarray:
-    """``x_m = kappa_m h`` of ``x tan x = -nu h`` in ``((m - 1/2) pi, m pi)``, m = 1..n.
-
-    Bisection on ``f(x) = x sin x + nu h cos x`` (continuous, of opposite signs at the ends
-    of each interval), vectorised over every ``nu h`` and mode; 60 halvings reach double
-    precision.
-    """
-    m = np.arange(1, n_modes + 1, dtype=float)
-    lo = np.broadcast_to((m - 0.5) * math.pi, nu_h.shape + (n_modes,)).copy()
-    hi = np.broadcast_to(m * math.pi, lo.shape).copy()
-    nh = nu_h[..., None]
-
-    def f(x):
-        return x * np.sin(x) + nh * np.cos(x)
-
-    f_lo = f(lo)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        f_mid = f(mid)
-        same = np.sign(f_mid) == np.sign(f_lo)
-        lo = np.where(same, mid, lo)
-        f_lo = np.where(same, f_mid, f_lo)
-        hi = np.where(same, hi, mid)
-    return 0.5 * (lo + hi)
 
 
 def _gap_coupling(kappa, lam, gap):
@@ -180,7 +154,7 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
     k0 = wavenumber(w, h, gravity)                                # (n,)
     kappa = np.empty((w.size, N + 1), dtype=complex)
     kappa[:, 0] = -1j * k0
-    kappa[:, 1:] = _evanescent_roots(nu * h, N) / h
+    kappa[:, 1:] = evanescent_wavenumbers(nu, h, N)
     n_idx = np.arange(N + 1)
     lam = n_idx[None, :] * math.pi / gap[:, None]                 # (s, N+1)
 
