@@ -519,7 +519,7 @@ def _batch_remote(base_url: str, data: bytes, is_json: bool, required_ukc_m: flo
     where = f"{base}/v1/batches/{submitted['id']}"
     deadline, interval = time.monotonic() + timeout_s, 0.2
     while True:
-        state = _batch_http(where, headers=headers)
+        state = _batch_http(f"{where}?limit=1", headers=headers)  # the cases come as CSV
         progress(float(state.get("progress") or 0.0), state.get("message"))
         if state["status"] in BATCH_FINAL_STATUSES:
             break

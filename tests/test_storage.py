@@ -40,7 +40,7 @@ from app.db.migrate import (
 from app.models import ApiKey, Base, Encounter, Job, Ship
 
 TABLES = {"api_keys", "encounters", "jobs", "ships", "ukc_checks", "workers",
-          "readiness_probe"}
+          "readiness_probe", "job_results"}
 BASE_TIME = datetime(2024, 3, 1, tzinfo=UTC)
 
 
@@ -89,10 +89,13 @@ def test_upgrade_downgrade_upgrade(database_url):
     assert current_revision(database_url) is None
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == head_revision() == "0005"
+    assert current_revision(database_url) == head_revision() == "0007"
     assert {"result", "request_hash", "enqueued_at"} <= {
         c["name"] for c in _columns(database_url, "jobs")}
 
+    downgrade_database(database_url, "0005")
+    assert "job_results" not in table_names(database_url)
+    assert "workers" in table_names(database_url)
     downgrade_database(database_url, "0004")
     assert "enqueued_at" not in {c["name"] for c in _columns(database_url, "jobs")}
     assert not {"workers", "readiness_probe"} & table_names(database_url)
@@ -109,7 +112,7 @@ def test_upgrade_downgrade_upgrade(database_url):
 
     upgrade_database(database_url)
     assert TABLES <= table_names(database_url)
-    assert current_revision(database_url) == "0005"
+    assert current_revision(database_url) == "0007"
 
 
 def _columns(database_url: str, table: str) -> list[dict]:

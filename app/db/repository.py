@@ -16,7 +16,7 @@ from typing import Any, TypeVar
 
 from sqlalchemy import ColumnElement, Select, delete, func, or_, select, text, update
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session, defer
+from sqlalchemy.orm import Session, defer, undefer
 
 from app.models import (
     API_KEY_SCOPES,
@@ -25,6 +25,7 @@ from app.models import (
     ApiKey,
     Encounter,
     Job,
+    JobResult,
     ReadinessProbe,
     Ship,
     UkcCheck,
@@ -323,6 +324,65 @@ def list_jobs(session: Session, limit: int, offset: int, status: str | None = No
         conditions.append(Job.kind == kind)
     return _page(session, select(Job), conditions, (Job.created_at.desc(), Job.id.desc()),
                  limit, offset)
+
+
+def get_job_with_result(session: Session, id: str, kind: str | None = None,
+                        with_payload: bool = True) -> Job | None:
+    """The job ``id`` (of ``kind`` when given) with its ``result`` summary loaded, or ``None``;
+    without its ``payload`` (a batch's thousands of case requests) unless ``with_payload``
+    (reading it then raises rather than quietly fetching it)."""
+    options = [undefer(Job.result)]
+    if not with_payload:
+        options.append(defer(Job.payload, raiseload=True))
+    job = session.get(Job, id, options=options)
+    if job is None or (kind is not None and job.kind != kind):
+        return None
+    return job
+
+
+def batch_submission(session: Session, id: str) -> tuple[int, list[dict[str, Any]]]:
+    """How many valid cases the batch job ``id`` was given and its rows refused at submission,
+    read inside the database from its payload (which is not fetched whole)."""
+    if session.get_bind().dialect.name == "postgresql":
+        count = func.jsonb_array_length(Job.payload["cases"])
+    else:
+        count = func.json_array_length(Job.payload, "$.cases")
+    row = session.execute(select(count, Job.payload["invalid_rows"])
+                          .where(Job.id == id)).one_or_none()
+    if row is None:
+        return 0, []
+    return int(row[0] or 0), list(row[1] or [])
+
+
+# --- job results (large parts, out of the job row) ---------------------------------------------
+
+def replace_job_results(session: Session, job_id: str, chunks: Sequence[dict[str, Any]]) -> None:
+    """Store ``chunks`` as the result parts of job ``job_id``, replacing any earlier attempt's.
+
+    Each chunk is a mapping with ``part``, ``seq``, ``media_type``, ``items`` (``None`` for
+    plain bytes), ``size_bytes`` and ``data``; ``(part, seq)`` must be unique.
+    """
+    session.execute(delete(JobResult).where(JobResult.job_id == job_id))
+    if chunks:
+        session.execute(JobResult.__table__.insert(),
+                        [{**chunk, "job_id": job_id} for chunk in chunks])
+
+
+def job_result_index(session: Session, job_id: str, part: str) -> list[tuple[int, int | None, int]]:
+    """``(seq, items, size_bytes)`` of every chunk of ``part`` of job ``job_id``, in order;
+    the data is not read."""
+    return [tuple(row) for row in session.execute(
+        select(JobResult.seq, JobResult.items, JobResult.size_bytes)
+        .where(JobResult.job_id == job_id, JobResult.part == part).order_by(JobResult.seq))]
+
+
+def job_result_chunks(session: Session, job_id: str, part: str, first_seq: int,
+                      last_seq: int) -> list[bytes]:
+    """The data of the chunks ``first_seq`` to ``last_seq`` (inclusive) of ``part``, in order."""
+    return [bytes(data) for data in session.scalars(
+        select(JobResult.data).where(JobResult.job_id == job_id, JobResult.part == part,
+                                     JobResult.seq >= first_seq, JobResult.seq <= last_seq)
+        .order_by(JobResult.seq))]
 
 
 # --- workers and readiness ---------------------------------------------------------------------

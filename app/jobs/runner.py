@@ -7,7 +7,9 @@ is dropped.  While the task runs, a heartbeat thread refreshes ``heartbeat_at`` 
 ``UKC_JOB_HEARTBEAT_S``, as does every progress report; the reaper
 (:func:`app.jobs.service.reap_stale_jobs`) re-queues a job whose heartbeat went stale.  Every
 later write of the runner is conditional on the job still being this attempt's, so a worker
-that was presumed dead and comes back cannot overwrite a newer attempt.
+that was presumed dead and comes back cannot overwrite a newer attempt.  A done job's result is
+split (:func:`app.services.job_results.split_result`) into the small summary kept in
+``jobs.result`` and its large parts, stored in ``job_results`` in the same transaction.
 """
 
 from __future__ import annotations
@@ -18,9 +20,11 @@ import traceback
 from sqlalchemy import select, update
 
 from app.core.logging import get_logger
+from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.tasks import TASKS, JobCancelled, JobContext
 from app.models import Job, utc_now
+from app.services.job_results import split_result
 
 log = get_logger("ukc.jobs")
 
@@ -99,6 +103,7 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
             if task is None:
                 raise RuntimeError(f"no task for job kind {job.kind!r} in this worker")
             result = task(context)
+            summary, chunks = split_result(job.kind, job_id, result)
     except JobCancelled:
         return _finish(engine, job_id, attempt, status="cancelled",
                        message="cancelled while running")
@@ -111,16 +116,21 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
         return _finish(engine, job_id, attempt, status="queued", error=error,
                        message=f"attempt {attempt} failed; re-queued", final=False,
                        enqueued_at=utc_now())
-    return _finish(engine, job_id, attempt, status="done", result=result, progress=1.0,
-                   message="done")
+    return _finish(engine, job_id, attempt, status="done", result=summary, progress=1.0,
+                   message="done", chunks=chunks)
 
 
-def _finish(engine, job_id, attempt, status, final=True, **values) -> str | None:
+def _finish(engine, job_id, attempt, status, final=True, chunks=None, **values) -> str | None:
+    """Record how the attempt ended, if the job is still this attempt's; a done job's result
+    parts (``chunks``, :func:`app.services.job_results.split_result`) in the same
+    transaction, replacing any earlier attempt's."""
     if final:
         values["finished_at"] = utc_now()
     with session_scope(engine) as session:
         changed = session.execute(update(Job).where(*_mine(job_id, attempt))
                                   .values(status=status, **values)).rowcount
+        if changed and chunks is not None:
+            repository.replace_job_results(session, job_id, chunks)
     if not changed:
         log.warning("job changed hands before it finished; result dropped", job_id=job_id)
         return None

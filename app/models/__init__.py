@@ -4,6 +4,7 @@ from app.models.api_key import API_KEY_SCOPES, ApiKey
 from app.models.base import Base, UTCDateTime, new_id, utc_now
 from app.models.encounter import Encounter
 from app.models.job import JOB_STATUSES, Job
+from app.models.job_result import JobResult
 from app.models.ship import Ship
 from app.models.ukc_check import UkcCheck
 from app.models.worker import READINESS_PROBE_ID, ReadinessProbe, Worker
@@ -15,6 +16,7 @@ __all__ = [
     "Encounter",
     "JOB_STATUSES",
     "Job",
+    "JobResult",
     "READINESS_PROBE_ID",
     "ReadinessProbe",
     "Ship",

@@ -11,6 +11,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.services.batches import MAX_CASES
+
 
 class _Open(BaseModel):
     model_config = ConfigDict(extra="allow")
@@ -53,11 +55,27 @@ class BatchSummaryOut(BaseModel):
     cached: int = Field(description="Done cases served from stored encounters.")
 
 
+class BatchPageOut(BaseModel):
+    """Which case rows ``cases`` holds (``?offset=&limit=``)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    offset: int = Field(ge=0, le=MAX_CASES, description="Position of the first row given, "
+                        "from 0.")
+    limit: int = Field(ge=1, le=MAX_CASES, description="Most rows asked for.")
+    returned: int = Field(ge=0, le=MAX_CASES, description="Rows given in `cases`.")
+    total: int = Field(ge=0, le=MAX_CASES, description="Rows of the whole result (one per "
+                       "case).")
+    next: str | None = Field(description="The next page, or null after the last.")
+
+
 class BatchResultOut(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    cases: list[BatchCaseOut] = Field(description="One row per case, in row order.")
     summary: BatchSummaryOut
+    page: BatchPageOut
+    cases: list[BatchCaseOut] = Field(description="One row per case, in row order: the rows "
+                                      "of the page asked for (default: all).")
 
 
 class BatchSubmittedOut(_Open):

@@ -67,7 +67,7 @@ import io
 import math
 import re
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -75,7 +75,18 @@ import orjson
 from pydantic import ValidationError
 
 from app.api.errors import validation_details
+from app.db import repository
+from app.db.engine import session_scope
 from app.schemas.encounter import EncounterRequest
+from app.services.job_results import (
+    NDJSON,
+    RECORDS_PER_CHUNK,
+    Part,
+    iter_record_page,
+    iter_records,
+    part_info,
+    register_splitter,
+)
 from solver.errors import InputError, SolverError
 
 MAX_CASES = 5000
@@ -640,15 +651,77 @@ def _csv_cell(value: Any) -> str:
     return str(value)
 
 
+def batch_csv_header() -> str:
+    """The header line of the results CSV (:data:`RESULT_COLUMNS`)."""
+    return ",".join(RESULT_COLUMNS) + "\n"
+
+
+def batch_csv_rows(cases: list[dict]) -> str:
+    """The rows of ``cases`` in the results CSV, one line each (see :func:`batch_results_csv`)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    for case in cases:
+        writer.writerow([_csv_cell(case.get(column)) for column in RESULT_COLUMNS])
+    return buffer.getvalue()
+
+
 def batch_results_csv(result: dict) -> str:
     """The result document as CSV: the header :data:`RESULT_COLUMNS`, one row per case.
 
     Blank cells for what a case does not have (the numbers of an invalid case); warnings
     joined with ``"; "``; booleans ``true``/``false``; numbers at full precision.
     """
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(RESULT_COLUMNS)
-    for case in result["cases"]:
-        writer.writerow([_csv_cell(case.get(column)) for column in RESULT_COLUMNS])
-    return buffer.getvalue()
+    return batch_csv_header() + batch_csv_rows(result["cases"])
+
+
+# --- stored results ----------------------------------------------------------------------------
+# A done batch keeps ``{"summary": ...}`` in its job row and its case rows, as NDJSON, in
+# ``job_results`` (part ``cases``); a batch finished by an earlier release has its whole
+# result document in the job row.  Both are read here.
+
+BATCH_KIND = "batch"
+CASES_PART = "cases"
+
+
+@register_splitter(BATCH_KIND)
+def batch_result_parts(job_id: str, result: dict) -> tuple[dict, list[Part]]:
+    """The summary kept in the job row and the case rows stored apart (NDJSON)."""
+    return {"summary": result["summary"]}, [Part(CASES_PART, NDJSON, records=result["cases"])]
+
+
+def batch_case_count(result: dict) -> int:
+    """How many case rows a done batch's stored result holds."""
+    info = part_info(result, CASES_PART)
+    if info is not None:
+        return int(info["items"] or 0)
+    return len(result.get("cases", []))
+
+
+def batch_submitted(engine, job_id: str) -> tuple[int, list[dict]]:
+    """The valid cases' count and the refused rows of the batch job ``job_id``, read without
+    fetching its payload (the case requests) whole."""
+    with session_scope(engine) as session:
+        return repository.batch_submission(session, job_id)
+
+
+def iter_batch_cases_json(engine, job_id: str, result: dict, offset: int, limit: int
+                          ) -> Iterator[list[bytes]]:
+    """The case rows ``offset`` to ``offset + limit - 1`` of a done batch as JSON documents,
+    a stored chunk's worth at a time (only the chunks holding the page are read)."""
+    if part_info(result, CASES_PART) is not None:
+        yield from iter_record_page(engine, job_id, CASES_PART, offset, limit)
+    else:
+        yield [orjson.dumps(case) for case in result.get("cases", [])[offset:offset + limit]]
+
+
+def iter_batch_csv(engine, job_id: str, result: dict) -> Iterator[str]:
+    """The results CSV of a done batch: the header, then the rows written one by one and
+    sent about :data:`app.services.job_results.CHUNK_BYTES` of stored rows at a time (one
+    thread hand-over per piece, not per row)."""
+    yield batch_csv_header()
+    info = part_info(result, CASES_PART)
+    pieces = iter_records(engine, job_id, CASES_PART) if info is not None \
+        else (result.get("cases", [])[s:s + RECORDS_PER_CHUNK]
+              for s in range(0, len(result.get("cases", [])), RECORDS_PER_CHUNK))
+    for cases in pieces:
+        yield batch_csv_rows(cases)

@@ -11,10 +11,14 @@ as the job's result.
 
 from __future__ import annotations
 
+import base64
 import time
+from collections.abc import Iterator
 
 import numpy as np
+import orjson
 
+from app.api.responses import json_with
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.service import job_out, submit_job
@@ -29,6 +33,15 @@ from app.services.encounters import (
 )
 from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
+from app.services.job_results import (
+    JSON,
+    NETCDF,
+    Part,
+    iter_part,
+    part_info,
+    read_part,
+    register_splitter,
+)
 from app.services.panel_waves import (
     WAVES_MODEL_VERSION,
     check_wave_run,
@@ -195,11 +208,73 @@ def run_panel(payload: dict, progress=None) -> dict:
 
 
 def panel_run_out(job: Job, cached: bool = False, with_result: bool = True) -> dict:
-    """A panel run as the API shows it (a wave run's netCDF file is named, not inlined)."""
+    """A panel run as the API shows it, with a result kept whole in the job row (an earlier
+    release's; a wave run's netCDF file is named, not inlined).  A result stored apart is
+    given by :func:`panel_run_body`."""
     done = job.status == "done" and with_result and job.result is not None
     problem = (job.payload or {}).get("problem", "encounter")
     result = job.result if done else None
     if result is not None and problem == "waves":
         result = {k: v for k, v in result.items() if k != "netcdf_base64"}
-        result["dataset_ref"] = f"/v1/panel-runs/{job.id}/dataset.nc"
+        result["dataset_ref"] = dataset_ref(job.id)
     return {**job_out(job), "problem": problem, "cached": cached, "result": result}
+
+
+# --- stored results ----------------------------------------------------------------------------
+# A done run keeps a small summary in its job row; its result document (JSON, without the
+# netCDF file) and a wave run's netCDF dataset are stored apart (``job_results``).
+
+DOCUMENT_PART = "document"
+DATASET_PART = "dataset.nc"
+
+
+def dataset_ref(job_id: str) -> str:
+    """Where a wave run's netCDF dataset is downloaded."""
+    return f"/v1/panel-runs/{job_id}/dataset.nc"
+
+
+@register_splitter(JOB_KIND)
+def panel_result_parts(job_id: str, result: dict) -> tuple[dict, list[Part]]:
+    """The summary kept in the job row (problem, panels, timings) and the parts stored apart:
+    the result document as the API shows it and a wave run's netCDF file (bytes)."""
+    document = {k: v for k, v in result.items() if k != "netcdf_base64"}
+    parts = []
+    if result.get("netcdf_base64") is not None:
+        document["dataset_ref"] = dataset_ref(job_id)
+        parts.append(Part(DATASET_PART, NETCDF, data=base64.b64decode(result["netcdf_base64"])))
+    summary = {key: result[key] for key in ("problem", "panels", "positions", "solve_s")
+               if key in result}
+    return summary, [Part(DOCUMENT_PART, JSON, data=orjson.dumps(document)), *parts]
+
+
+def panel_run_body(engine, job: Job, cached: bool = False) -> Iterator[bytes]:
+    """The JSON answer of ``GET /v1/panel-runs/{id}``, in pieces: a result stored apart is
+    streamed a chunk at a time, never held whole."""
+    info = part_info(job.result, DOCUMENT_PART) if job.status == "done" else None
+    if info is None:
+        yield orjson.dumps(panel_run_out(job, cached))
+        return
+    head = {k: v for k, v in panel_run_out(job, cached, with_result=False).items()
+            if k != "result"}
+    yield from json_with(head, "result", iter_part(engine, job.id, DOCUMENT_PART))
+
+
+def panel_result(engine, job: Job) -> dict:
+    """The whole result document of a done run (for the CSV and the plots), from wherever it
+    is stored."""
+    if part_info(job.result, DOCUMENT_PART) is None:
+        return job.result
+    return orjson.loads(read_part(engine, job.id, DOCUMENT_PART))
+
+
+def panel_dataset(engine, job: Job) -> tuple[Iterator[bytes], int] | None:
+    """A done wave run's netCDF file, a chunk at a time, and its size in bytes; ``None`` if
+    the run has none."""
+    info = part_info(job.result, DATASET_PART)
+    if info is not None:
+        return iter_part(engine, job.id, DATASET_PART), info["size_bytes"]
+    encoded = (job.result or {}).get("netcdf_base64")
+    if encoded is None:
+        return None
+    data = base64.b64decode(encoded)
+    return iter([data]), len(data)

@@ -5,29 +5,32 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
-from sqlalchemy.orm import Session, undefer
 from starlette.concurrency import run_in_threadpool
 
-from app.api.deps import Principal, get_session, require_scope
-from app.api.responses import json_response
+from app.api.deps import Principal, require_scope
+from app.api.responses import json_array, json_response, json_with, streamed
 from app.jobs import batch_tasks  # noqa: F401 - registers the batch task
 from app.jobs.queue import get_queue
 from app.jobs.service import job_out, submit_job
-from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.batch import BatchOut, BatchSubmittedOut
 from app.schemas.encounter import ENCOUNTER_EXAMPLE
 from app.schemas.units import Clearance
 from app.services.batches import (
+    BATCH_KIND,
     CSV_INPUT_COLUMNS,
     MAX_CASES,
     MAX_CSV_BYTES,
     RESULT_COLUMNS,
     ParsedBatch,
-    batch_results_csv,
+    batch_case_count,
+    batch_submitted,
+    iter_batch_cases_json,
+    iter_batch_csv,
     parse_batch_csv,
     parse_batch_json,
 )
+from app.services.job_results import load_job
 
 router = APIRouter(prefix="/v1", tags=["batches"], responses=ERROR_RESPONSES)
 
@@ -65,16 +68,20 @@ Answer 202: the job, `cases`, `valid_cases` and `invalid_rows`. Follow it with
 `GET /v1/batches/{{id}}` (or `GET /v1/jobs/{{id}}`)."""
 
 GET_DESCRIPTION = f"""The batch's job (`status`, `progress`, ...), the rows refused at
-submission, and, once `status` is `done`, the result document: `cases`, one flat row per case
-in row order, and `summary` (`total`, `done`, `invalid`, `failed`, `cached`).
+submission, and, once `status` is `done`, the result document: `summary` (`total`, `done`,
+`invalid`, `failed`, `cached`), `page` and `cases`, one flat row per case in row order.
+
+`?limit=&offset=` page the case rows (default: all of them, from the first): `page` gives
+`offset`, `limit`, `returned`, `total` and `next`, the address of the next page (null after
+the last). Only the stored chunks holding the page are read, and the answer is streamed.
 
 `Accept: text/csv` or `?format=csv` gives the result as CSV with the columns
-{", ".join(f"`{c}`" for c in RESULT_COLUMNS)}: `status` is `done`, `invalid` (field and reason)
-or `failed` (reason: the error); per ship (`ship_`, `other_`) the steady and peak sinkage at
-the LCF, bow and stern (m, positive down), the steady trim and the extreme trims bow-down and
-stern-down (deg, positive bow-down), the minimum keel clearance (m), where (`bow`/`stern`) and
-when (s), and the verdict against `required_ukc_m`; warnings joined with `"; "`. The CSV of a
-batch that is not done is answered 409."""
+{", ".join(f"`{c}`" for c in RESULT_COLUMNS)}, streamed row by row: `status` is `done`,
+`invalid` (field and reason) or `failed` (reason: the error); per ship (`ship_`, `other_`) the
+steady and peak sinkage at the LCF, bow and stern (m, positive down), the steady trim and the
+extreme trims bow-down and stern-down (deg, positive bow-down), the minimum keel clearance (m),
+where (`bow`/`stern`) and when (s), and the verdict against `required_ukc_m`; warnings joined
+with `"; "`. The CSV of a batch that is not done is answered 409."""
 
 REQUEST_BODY = {
     "required": True,
@@ -179,19 +186,24 @@ def _not_found(batch_id: str) -> HTTPException:
 
 
 @router.get("/batches/{batch_id}", summary="A batch: its job and, when done, its results "
-            "(JSON or CSV)", description=GET_DESCRIPTION, response_model=BatchOut,
+            "(JSON, a page at a time, or CSV)", description=GET_DESCRIPTION,
+            response_model=BatchOut,
             responses={200: {"description": "The batch (JSON), or its results (CSV).",
                              "content": {"text/csv": {"schema": {"type": "string"}}}},
                        409: {"model": ErrorResponse,
                              "description": "CSV asked for a batch that is not done."}},
             dependencies=[Depends(require_scope("read"))])
 def read_batch(batch_id: str, request: Request,
-               session: Annotated[Session, Depends(get_session)],
                format: Annotated[Literal["json", "csv"] | None, Query(
-                   description="csv: the results as CSV (as `Accept: text/csv`).")] = None
+                   description="csv: the results as CSV (as `Accept: text/csv`).")] = None,
+               limit: Annotated[int, Query(ge=1, le=MAX_CASES, description="JSON: at most "
+                                           "this many case rows (default: all).")] = MAX_CASES,
+               offset: Annotated[int, Query(ge=0, le=MAX_CASES, description="JSON: the "
+                                            "first case row given, counting from 0.")] = 0
                ) -> Response:
-    job = session.get(Job, batch_id, options=[undefer(Job.result)])
-    if job is None or job.kind != "batch":
+    engine = request.app.state.engine
+    job = load_job(engine, batch_id, BATCH_KIND, with_payload=False)
+    if job is None:
         raise _not_found(batch_id)
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
         "accept", ""))
@@ -201,10 +213,18 @@ def read_batch(batch_id: str, request: Request,
             raise HTTPException(409, detail=[{
                 "field": "batch_id", "reason": f"the batch is {job.status}: its results are "
                 "ready when its status is done", "type": "not_ready"}])
-        return Response(batch_results_csv(job.result), media_type="text/csv", headers={
-            "Content-Disposition": f'attachment; filename="batch-{job.id}.csv"'})
-    payload = job.payload or {}
-    invalid_rows = payload.get("invalid_rows", [])
-    return json_response({**job_out(job), "cases": len(payload.get("cases", []))
-                          + len(invalid_rows), "invalid_rows": invalid_rows,
-                          "result": job.result if done else None})
+        return streamed((row.encode() for row in iter_batch_csv(engine, job.id, job.result)),
+                        "text/csv", headers={
+                            "Content-Disposition": f'attachment; filename="batch-{job.id}.csv"'})
+    valid, invalid_rows = batch_submitted(engine, job.id)
+    head = {**job_out(job), "cases": valid + len(invalid_rows), "invalid_rows": invalid_rows}
+    if not done:
+        return json_response({**head, "result": None})
+    total = batch_case_count(job.result)
+    following = offset + limit
+    page = {"offset": offset, "limit": limit, "returned": max(0, min(limit, total - offset)),
+            "total": total, "next": f"/v1/batches/{job.id}?offset={following}&limit={limit}"
+            if following < total else None}
+    rows = json_array(iter_batch_cases_json(engine, job.id, job.result, offset, limit))
+    result = json_with({"summary": job.result["summary"], "page": page}, "cases", rows)
+    return streamed(json_with(head, "result", result), "application/json")

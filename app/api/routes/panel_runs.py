@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import base64
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Body, Depends, HTTPException, Query, Request, Response
-from sqlalchemy.orm import Session, undefer
 from starlette.concurrency import run_in_threadpool
 
-from app.api.deps import Principal, get_session, require_scope
-from app.api.responses import json_response
+from app.api.deps import Principal, require_scope
+from app.api.responses import json_response, streamed
 from app.jobs import panel_tasks  # noqa: F401 - registers the panel_run task
 from app.jobs.queue import get_queue
-from app.models import Job
 from app.schemas.base import ERROR_RESPONSES, ErrorResponse
 from app.schemas.panel_run import (
     MAX_FREQUENCIES,
@@ -24,7 +21,14 @@ from app.schemas.panel_run import (
 )
 from app.schemas.units import Angle
 from app.services.encounters import histories_csv
-from app.services.panel_runs import JOB_KIND, panel_run_out, submit_panel_run
+from app.services.job_results import load_job
+from app.services.panel_runs import (
+    JOB_KIND,
+    panel_dataset,
+    panel_result,
+    panel_run_body,
+    submit_panel_run,
+)
 from app.services.panel_waves import pattern_view, rao_csv
 from app.services.plots import (
     FORMATS,
@@ -87,19 +91,25 @@ async def post_panel_run(
     return response
 
 
-def _load(session: Session, run_id: str) -> Job:
-    job = session.get(Job, run_id, options=[undefer(Job.result)])
-    if job is None or job.kind != JOB_KIND:
+def _load(request: Request, run_id: str):
+    job = load_job(request.app.state.engine, run_id, JOB_KIND)
+    if job is None:
         raise _not_found(run_id)
     return job
 
 
-def _done(job: Job) -> dict:
+def _check_done(job) -> None:
     if job.status != "done" or job.result is None:
         raise HTTPException(409, detail=[{
             "field": "run_id", "reason": f"the panel run is {job.status}: its results are "
             "ready when its status is done", "type": "not_ready"}])
-    return job.result
+
+
+def _done(request: Request, run_id: str) -> dict:
+    """The whole result document of the done run ``run_id`` (409 if it is not done)."""
+    job = _load(request, run_id)
+    _check_done(job)
+    return panel_result(request.app.state.engine, job)
 
 
 @router.get("/panel-runs/{run_id}", response_model=PanelRunOut,
@@ -109,20 +119,19 @@ def _done(job: Job) -> dict:
                                              "description": "CSV of a run not done."}},
             dependencies=[Depends(require_scope("read"))])
 def read_panel_run(run_id: str, request: Request,
-                   session: Annotated[Session, Depends(get_session)],
                    format: Annotated[Literal["json", "csv"] | None, Query(
                        description="csv: the panel histories (as `Accept: text/csv`).")] = None
                    ) -> Response:
-    job = _load(session, run_id)
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
         "accept", ""))
     if wants_csv:
-        result = _done(job)
+        result = _done(request, run_id)
         text = rao_csv(result["summary"]) if result["problem"] == "waves" else \
             histories_csv(result["panel"])
         return Response(text, media_type="text/csv", headers={
-            "Content-Disposition": f'attachment; filename="panel-run-{job.id}.csv"'})
-    return json_response(panel_run_out(job))
+            "Content-Disposition": f'attachment; filename="panel-run-{run_id}.csv"'})
+    job = _load(request, run_id)
+    return streamed(panel_run_body(request.app.state.engine, job), "application/json")
 
 
 @router.get("/panel-runs/{run_id}/dataset.nc", summary="A finished wave run's labelled "
@@ -131,16 +140,18 @@ def read_panel_run(run_id: str, request: Request,
                        409: {"model": ErrorResponse, "description": "Not done, or not a "
                              "wave run."}},
             dependencies=[Depends(require_scope("read"))])
-def panel_run_dataset(run_id: str, session: Annotated[Session, Depends(get_session)]
-                      ) -> Response:
-    result = _done(_load(session, run_id))
-    if result.get("problem") != "waves":
+def panel_run_dataset(run_id: str, request: Request) -> Response:
+    job = _load(request, run_id)
+    _check_done(job)
+    dataset = panel_dataset(request.app.state.engine, job)
+    if dataset is None:
         raise HTTPException(409, detail=[{"field": "run_id", "reason": "only wave runs have "
                                           "a dataset: an encounter's histories are its CSV",
                                           "type": "not_available"}])
-    return Response(base64.b64decode(result["netcdf_base64"]),
-                    media_type="application/x-netcdf", headers={
-                        "Content-Disposition": f'attachment; filename="panel-run-{run_id}.nc"'})
+    chunks, size = dataset
+    return streamed(chunks, "application/x-netcdf", headers={
+        "Content-Length": str(size),
+        "Content-Disposition": f'attachment; filename="panel-run-{run_id}.nc"'})
 
 
 @router.get("/panel-runs/{run_id}/plot.{fmt}", summary="Plot of a finished panel run: 3-D "
@@ -148,9 +159,8 @@ def panel_run_dataset(run_id: str, session: Annotated[Session, Depends(get_sessi
             responses={200: {"content": {"image/png": {}, "image/svg+xml": {}}},
                        409: {"model": ErrorResponse, "description": "Not done yet."}},
             dependencies=[Depends(require_scope("read"))])
-def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
-                   session: Annotated[Session, Depends(get_session)]) -> Response:
-    result = _done(_load(session, run_id))
+def plot_panel_run(run_id: str, fmt: Literal["png", "svg"], request: Request) -> Response:
+    result = _done(request, run_id)
     if result["problem"] == "waves":
         image = render(rao_figure(result["summary"]), fmt)
     else:
@@ -167,14 +177,13 @@ def plot_panel_run(run_id: str, fmt: Literal["png", "svg"],
                        409: {"model": ErrorResponse, "description": "Not done yet."}},
             dependencies=[Depends(require_scope("read"))])
 def plot_panel_run_waves(
-        run_id: str, fmt: Literal["png", "svg"],
-        session: Annotated[Session, Depends(get_session)],
+        run_id: str, fmt: Literal["png", "svg"], request: Request,
         heading_deg: Annotated[Angle | None, Query(
             description="One of the run's headings_deg (default: the first).")] = None,
         index: Annotated[int, Query(ge=0, le=MAX_FREQUENCIES, description="Position of the "
                                     "wave frequency in the summary's omega_rad_s.")] = 0
         ) -> Response:
-    result = _done(_load(session, run_id))
+    result = _done(request, run_id)
     if result.get("problem") != "waves" or not result.get("wave_pattern"):
         reason = "only wave runs have a wave pattern" if result.get("problem") != "waves" \
             else "this wave run was solved before wave patterns were kept: submit it again"
