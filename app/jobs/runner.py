@@ -9,7 +9,10 @@ is dropped.  While the task runs, a heartbeat thread refreshes ``heartbeat_at`` 
 later write of the runner is conditional on the job still being this attempt's, so a worker
 that was presumed dead and comes back cannot overwrite a newer attempt.  A done job's result is
 split (:func:`app.services.job_results.split_result`) into the small summary kept in
-``jobs.result`` and its large parts, stored in ``job_results`` in the same transaction.
+``jobs.result`` and its large parts, stored in ``job_results`` in the same transaction.  A
+task refused by the solver (``SolverError``: a field and a reason, found only in the job, e.g.
+a wave run's exact mesh plan over the memory limit) fails at once, naming the field, without
+the retries meant for a worker that died.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from app.db.engine import session_scope
 from app.jobs.tasks import TASKS, JobCancelled, JobContext
 from app.models import Job, utc_now
 from app.services.job_results import split_result
+from solver.errors import SolverError
 
 log = get_logger("ukc.jobs")
 
@@ -107,6 +111,11 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
     except JobCancelled:
         return _finish(engine, job_id, attempt, status="cancelled",
                        message="cancelled while running")
+    except SolverError as exc:  # the input cannot be solved: another attempt would fail alike
+        error = f"{exc.field}: {exc.reason}" if exc.field else exc.reason
+        log.warning("job refused by the solver", job_id=job_id, attempt=attempt, error=error)
+        return _finish(engine, job_id, attempt, status="failed", error=error,
+                       message="refused by the solver (not retried): see error")
     except Exception as exc:  # noqa: BLE001 - any task failure is recorded on the job
         error = "".join(traceback.format_exception_only(exc)).strip()
         log.warning("job attempt failed", job_id=job_id, attempt=attempt, error=error)

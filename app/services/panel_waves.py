@@ -1,9 +1,10 @@
 """Panel wave runs (``"problem": "waves"``): one or two ships in regular waves, at zero or
 forward speed.
 
-Submission checks everything that can be refused before solving (hulls, depth, overlap, the
-frequencies, the headings and the depth Froude number with speed, the radiation condition, the
-dense matrices against this machine's memory) and queues a ``panel_run`` job; the worker meshes
+Submission checks, in bounded time, everything that can be refused before solving (hulls,
+depth, overlap, the frequencies, the headings and the depth Froude number with speed, the
+radiation condition, the dense matrices against this machine's memory as estimated from the
+panel counts, no free-surface mesh built) and queues a ``panel_run`` job; the worker meshes
 the hulls, solves the radiation and diffraction problems (:mod:`solver.panel.problems`), the
 coupled motions (:mod:`solver.panel.motions`), the wave pattern around the ships
 (:func:`solver.panel.problems.wave_elevation`) and stores the JSON summary of the labelled
@@ -299,9 +300,19 @@ def _wave_problem(request: PanelWavesRequest, hulls, meshes):
 
 
 def check_wave_run(request: PanelWavesRequest) -> list[str]:
-    """Everything refusable before solving (``SolverError`` naming the field); warnings."""
+    """Everything refusable before solving, in bounded time (``SolverError`` naming the
+    field); warnings.
+
+    Run at submission, inside the request: the hulls, their placing, mass properties and
+    stability (on the hull meshes, at most a few thousand panels), the speed, headings and
+    frequencies, and the memory of the dense matrices *estimated* from the panel counts the
+    mesh parameters imply (:func:`solver.panel.problems.estimate_wave_meshes`: the highest
+    frequency's wavelengths only, no free-surface mesh built).  The estimate is a lower bound:
+    a run it lets through may still be refused by the exact plan in the job, whose failure
+    names the field on the job.
+    """
     from solver.panel.motions import hydrostatic_stiffness
-    from solver.panel.problems import plan_wave_meshes
+    from solver.panel.problems import estimate_wave_meshes
 
     hulls, names, meshes, bodies, refs, warnings = build_wave_ships(request)
     for i, (spec, mesh, body) in enumerate(zip(request.ships, meshes, bodies, strict=True)):
@@ -315,10 +326,10 @@ def check_wave_run(request: PanelWavesRequest) -> list[str]:
                                    "gravity given (lower it, or restrain the mode)")
     frequencies, merged, options, condition, speed_warnings = _wave_problem(request, hulls,
                                                                             meshes)
-    plan_wave_meshes(merged, frequencies.solved, request.depth_m, free_surface=options,
-                     radiation_condition=condition, memory_limit_bytes=MEMORY_LIMIT_BYTES,
-                     field="mesh", speed_m_s=frequencies.speed_m_s,
-                     headings=frequencies.headings)
+    estimate_wave_meshes(merged, frequencies.solved, request.depth_m, free_surface=options,
+                         radiation_condition=condition, memory_limit_bytes=MEMORY_LIMIT_BYTES,
+                         field="mesh", speed_m_s=frequencies.speed_m_s,
+                         headings=frequencies.headings)
     return warnings + speed_warnings
 
 

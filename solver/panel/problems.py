@@ -133,6 +133,7 @@ from solver.panel.forward import (
     wave_frequency,
 )
 from solver.panel.freesurface import (
+    CONTROL_FIRST_ROW,
     FreeSurfaceMesh,
     FreeSurfaceOptions,
     free_surface_mesh,
@@ -620,6 +621,148 @@ def plan_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
         plans.append(MeshPlan(index, w_band, k_band, band_depth, domain, n,
                               estimate_memory_bytes(n, n_free)))
     return tuple(plans)
+
+
+@dataclass(frozen=True)
+class MeshEstimate:
+    """What :func:`estimate_wave_meshes` found without meshing: lower bounds of the finest band.
+
+    Attributes
+    ----------
+    n_panels : int
+        Unknowns at least: the body panels and the free-surface panels the domain needs.
+    n_free : int
+        Free-surface panels at least.
+    n_control : int
+        Control-surface panels at least.
+    memory_bytes : int
+        :func:`estimate_memory_bytes` of those counts (with speed, ``n_free`` counted).
+    panel_size_m : float
+        The largest free-surface panel, m (the shortest wave over the panels per wavelength).
+    radius_m : float
+        Distance from the centre of the waterlines to the control surface at least, m.
+    """
+
+    n_panels: int
+    n_free: int
+    n_control: int
+    memory_bytes: int
+    panel_size_m: float
+    radius_m: float
+
+
+def estimate_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
+                         free_surface: FreeSurfaceOptions | None = None,
+                         radiation_condition: str | None = None,
+                         gravity: float = GRAVITY_M_S2,
+                         memory_limit_bytes: float = MEMORY_LIMIT_BYTES,
+                         field: str = "free_surface", speed_m_s: float = 0.0,
+                         headings=(0.0,), free_surface_speed: bool = True) -> MeshEstimate:
+    """Bound the dense matrices of :func:`plan_wave_meshes` from below, without meshing.
+
+    Bounded in time whatever the frequencies, headings and mesh density: the wavelengths of the
+    highest frequency only (:func:`solver.panel.forward.ring_wavelengths` once, the incident
+    waves of each heading), then counts.  The band holding the highest frequency has the
+    smallest free-surface panels, at most ``h = lambda_min / panels_per_wavelength`` across,
+    out to at least ``margin = max(margin_wavelengths lambda_max, margin_lengths L)`` beyond
+    the waterlines (``lambda_max`` that frequency's longest wave, ``L`` the waterlines' largest
+    dimension).  Counted from below:
+
+    - free surface: the larger of ``area / h^2`` (the annulus ``pi ((r + margin)^2 - r^2)``
+      around the farthest waterline point ``r``; a rectangle: its frame) and ``margin / h``
+      rings of at least one panel per waterline vertex (the O-grid's rays start at every
+      vertex of the waterline loop and are only added to);
+    - control surface: at least ``max(rays, 2 pi (r + margin) / h)`` columns of rows from
+      ``0.1 h`` high growing by ``depth_growth`` down to the depth (deep water: the band's
+      seabed image, at least ``DEEP_WATER_KH lambda_max / 2 pi``), one row less for the last
+      one's trimming.
+
+    The Kelvin-wave refinement, the grading towards the bodies, the fans at corners and the
+    join of two waterlines only add panels, so a run refused here would be refused by
+    :func:`plan_wave_meshes` too; one passing here may still be (then by
+    :func:`plan_wave_meshes` or :func:`solve_wave_problems`, in the job).
+
+    Parameters
+    ----------
+    bodies, omegas, depth_m, free_surface, radiation_condition, gravity, memory_limit_bytes,
+    field, speed_m_s, headings, free_surface_speed
+        As for :func:`plan_wave_meshes`.
+
+    Returns
+    -------
+    MeshEstimate
+
+    Raises
+    ------
+    InputError
+        Bad input, or ``field`` when the lower bound of the finest band's dense matrices
+        exceeds ``memory_limit_bytes`` (the message gives the estimate and the limit).
+    """
+    mesh = _merge(bodies)
+    omega = _frequencies(omegas)
+    depth = positive(depth_m, "depth_m", optional=True)
+    g = positive(gravity, "gravity")
+    speed = _speed(speed_m_s)
+    beta = _headings(headings)
+    ring_speed = speed if free_surface_speed else 0.0
+    opts, _ = _resolve(free_surface, radiation_condition, ring_speed)
+    limit = positive(memory_limit_bytes, "memory_limit_bytes")
+    top = omega[-1:]
+    short, long = _wavelengths(top, depth, g, speed, beta, ring_speed)
+    h = float(short[0]) / opts.panels_per_wavelength
+    on_surface = np.abs(mesh.vertices[:, 2]) <= 1e-9 * max(1.0, float(np.abs(
+        mesh.vertices).max()))
+    waterline = mesh.vertices[on_surface, :2] if on_surface.any() else mesh.vertices[:, :2]
+    if mesh.n_bodies > 1:       # the join of two waterlines keeps at least half of either
+        rays = max(_waterline_vertices(mesh.body(b)) for b in range(mesh.n_bodies)) // 2
+    else:
+        rays = _waterline_vertices(mesh)
+    lo, hi = waterline.min(axis=0), waterline.max(axis=0)
+    size = float(np.max(hi - lo))
+    margin = max((opts.margin_wavelengths or 0.0) * float(long[0]), opts.margin_lengths * size)
+    if opts.shape == "circle":
+        center = 0.5 * (lo + hi)
+        reach = float(np.hypot(*(waterline - center).T).max())
+        radius = reach + margin if opts.radius_m is None else max(float(opts.radius_m), reach)
+        area = math.pi * (radius ** 2 - reach ** 2)
+        perimeter = 2.0 * math.pi * radius
+        clear = radius - reach
+    else:
+        sides = np.full(4, margin) if opts.rectangle_m is None else \
+            np.array(opts.rectangle_m, dtype=float).reshape(4)
+        width, height = hi - lo
+        area = float((width + sides[0] + sides[1]) * (height + sides[2] + sides[3])
+                     - width * height)
+        perimeter = float(2.0 * (width + sides[0] + sides[1] + height + sides[2] + sides[3]))
+        reach = 0.5 * float(np.hypot(width, height))
+        radius = clear = float(min(sides))
+    n_free = max(int(area / h ** 2), int(clear / h) * rays)
+    draft = -float(mesh.vertices[:, 2].min())
+    seabed = depth if depth is not None else max(
+        DEEP_WATER_KH * float(long[0]) / (2.0 * math.pi), DEEP_WATER_DRAFTS * draft, reach)
+    first, rows, total = CONTROL_FIRST_ROW * h, 0, 0.0
+    while total < seabed * (1.0 - 1e-9):
+        total += first * opts.depth_growth ** rows
+        rows += 1
+    n_control = max(rays, int(perimeter / h)) * max(rows - 1, 1)
+    n = mesh.n_panels + n_free + n_control
+    need = estimate_memory_bytes(n, n_free if ring_speed else 0)
+    if need > limit:
+        largest = int(math.sqrt(limit / BYTES_PER_PANEL_PAIR))
+        raise InputError(field, f"at least {n} panels ({mesh.n_panels} on the bodies, {n_free} "
+                         f"on the free surface for waves of {float(short[0]):.3g} m at "
+                         f"{float(top[0]):.4g} rad/s, {n_control} on the control surface) need "
+                         f"at least {need / 2 ** 30:.1f} GiB of dense matrices, more than the "
+                         f"{limit / 2 ** 30:.1f} GiB allowed (at most about {largest} panels): "
+                         "use fewer panels per wavelength, a coarser body mesh or lower "
+                         "frequencies")
+    return MeshEstimate(n, n_free, n_control, need, h, radius)
+
+
+def _waterline_vertices(mesh: PanelMesh) -> int:
+    """Vertices of ``mesh`` in ``z = 0``: those of its waterline loop."""
+    scale = max(1.0, float(np.abs(mesh.vertices).max()))
+    return int(np.count_nonzero(np.abs(mesh.vertices[:, 2]) <= 1e-9 * scale))
 
 
 def _wavelengths(omega: np.ndarray, depth: float | None, gravity: float, speed: float,

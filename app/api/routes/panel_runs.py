@@ -62,7 +62,11 @@ encounter). Both hulls are paneled and the potential flow around them between th
 rigid lid is solved at every position (the shallow-water speed effect by the Prandtl-Glauert
 rule; `free_surface` in the result says so); the slender-body answer is computed beside it.
 
-Everything that can be refused before solving is refused at once (422 naming the field). An
+Everything that can be refused before solving is refused at once (422 naming the field), in
+bounded time: the hulls, their placing and stability, the speed, headings and frequencies, and
+a wave run's memory estimated from the panel counts its mesh parameters imply (a lower bound;
+no free-surface mesh is built in the request). What only the exact mesh plan can refuse fails
+the job at once, without retries, its `error` naming the field. An
 identical run that is queued, running or done is answered instead of a new one (`cached:
 true`, its own `status`); either way the answer is 202 with `Location`. Follow it with
 `GET /v1/panel-runs/{id}`: `progress` counts positions."""
