@@ -713,10 +713,10 @@ def estimate_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
     on_surface = np.abs(mesh.vertices[:, 2]) <= 1e-9 * max(1.0, float(np.abs(
         mesh.vertices).max()))
     waterline = mesh.vertices[on_surface, :2] if on_surface.any() else mesh.vertices[:, :2]
-    if mesh.n_bodies > 1:       # the join of two waterlines keeps at least half of either
-        rays = max(_waterline_vertices(mesh.body(b)) for b in range(mesh.n_bodies)) // 2
-    else:
-        rays = _waterline_vertices(mesh)
+    per_body = [int(np.count_nonzero(on_surface[np.unique(mesh.faces[mesh.body_index == b])]))
+                for b in range(mesh.n_bodies)]
+    # the join of two waterlines into one loop keeps at least half of either
+    rays = max(per_body) // 2 if mesh.n_bodies > 1 else per_body[0]
     lo, hi = waterline.min(axis=0), waterline.max(axis=0)
     size = float(np.max(hi - lo))
     margin = max((opts.margin_wavelengths or 0.0) * float(long[0]), opts.margin_lengths * size)
@@ -757,12 +757,6 @@ def estimate_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
                          "use fewer panels per wavelength, a coarser body mesh or lower "
                          "frequencies")
     return MeshEstimate(n, n_free, n_control, need, h, radius)
-
-
-def _waterline_vertices(mesh: PanelMesh) -> int:
-    """Vertices of ``mesh`` in ``z = 0``: those of its waterline loop."""
-    scale = max(1.0, float(np.abs(mesh.vertices).max()))
-    return int(np.count_nonzero(np.abs(mesh.vertices[:, 2]) <= 1e-9 * scale))
 
 
 def _wavelengths(omega: np.ndarray, depth: float | None, gravity: float, speed: float,
