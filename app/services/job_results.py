@@ -194,6 +194,29 @@ def iter_records(engine, job_id: str, part: str) -> Iterator[list[Any]]:
         yield orjson.loads(b"[" + b",".join(line for line in data.splitlines() if line) + b"]")
 
 
+# --- JSON assembled from pieces (streamed answers) ---------------------------------------------
+
+def json_with(document: dict, key: str, value: Iterable[bytes]) -> Iterator[bytes]:
+    """The JSON object ``document`` with ``key`` added last, its value the encoded JSON given
+    in pieces (``value``, e.g. :func:`json_array` or chunks of a stored document)."""
+    if not document or key in document:
+        raise ValueError("json_with needs a non-empty document without the key")
+    yield orjson.dumps(document)[:-1] + b"," + orjson.dumps(key) + b":"
+    yield from value
+    yield b"}"
+
+
+def json_array(pieces: Iterable[list[bytes]]) -> Iterator[bytes]:
+    """A JSON array of encoded elements given a list at a time."""
+    yield b"["
+    first = True
+    for elements in pieces:
+        if elements:
+            yield (b"" if first else b",") + b",".join(elements)
+            first = False
+    yield b"]"
+
+
 def load_job(engine, job_id: str, kind: str, with_payload: bool = True):
     """The job ``job_id`` of ``kind`` with its summary (``jobs.result``), and its payload
     unless not ``with_payload``, read in a short transaction of its own (a streamed answer

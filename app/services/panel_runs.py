@@ -18,7 +18,6 @@ from collections.abc import Iterator
 import numpy as np
 import orjson
 
-from app.api.responses import json_with
 from app.db import repository
 from app.db.engine import session_scope
 from app.jobs.service import job_out, submit_job
@@ -38,6 +37,7 @@ from app.services.job_results import (
     NETCDF,
     Part,
     iter_part,
+    json_with,
     part_info,
     read_part,
     register_splitter,

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, HTTPException, Query, Request, Response
 from starlette.concurrency import run_in_threadpool
 
 from app.api.deps import Principal, require_scope
-from app.api.responses import json_array, json_response, json_with, streamed
+from app.api.responses import json_response, streamed
 from app.jobs import batch_tasks  # noqa: F401 - registers the batch task
 from app.jobs.queue import get_queue
 from app.jobs.service import job_out, submit_job
@@ -30,7 +30,7 @@ from app.services.batches import (
     parse_batch_csv,
     parse_batch_json,
 )
-from app.services.job_results import load_job
+from app.services.job_results import json_array, json_with, load_job
 
 router = APIRouter(prefix="/v1", tags=["batches"], responses=ERROR_RESPONSES)
 
