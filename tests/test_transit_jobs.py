@@ -11,7 +11,6 @@ import os
 import socket
 import subprocess
 import sys
-import threading
 import time
 import urllib.request
 import uuid
@@ -21,23 +20,11 @@ import pytest
 from app.schemas.transit import TRANSIT_EXAMPLE, TransitRequest
 from app.services.transit import compute_transit, estimated_work
 from tests.conftest import make_client
+from tests.test_batches import run_one_job
 
 WINDOW = copy.deepcopy(TRANSIT_EXAMPLE)
 SMALL_BOUND = 5.0
 """An inline bound below the example's work (4 points x 3 checks + the sweep): a job."""
-
-
-def run_one_job(client) -> None:
-    from app.jobs.worker import run_worker
-
-    stop = threading.Event()
-    thread = threading.Thread(target=run_worker, args=(client.app.state.settings, stop),
-                              kwargs={"max_jobs": 1}, daemon=True)
-    thread.start()
-    thread.join(1800)  # a hang guard, not a speed limit
-    stop.set()
-    thread.join(5)
-    assert not thread.is_alive(), "the worker did not run the job"
 
 
 @pytest.fixture
