@@ -884,6 +884,12 @@ def check(
                                          "strip_theory, closed_form or dvk (panel: use a "
                                          "request file with methods.wave_run_id).")] = "fast",
     as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
+    url: Annotated[str | None, typer.Option(help="Run on the service at this URL (API key "
+                                            "from UKC_API_KEY; a large check runs there as a "
+                                            "job, followed to its end); default: here, "
+                                            "without a server.")] = None,
+    timeout_s: Annotated[float, typer.Option(help="With --url: stop waiting for a check job "
+                                             "after this long, s.")] = 3600.0,
 ):
     from app.schemas.ukc import UkcCheckRequest
     from app.services.ukc import compute_check
@@ -919,7 +925,10 @@ def check(
                 if v is not None}
         if heel:
             body["heel"] = heel
-    answer = run_validated(UkcCheckRequest, body, compute_check)
+    if url is None:
+        answer = run_validated(UkcCheckRequest, body, compute_check)
+    else:
+        answer = _answer_remote(url, "/v1/ukc-checks", body, timeout_s, "check")
     if as_json:
         typer.echo(json.dumps(answer, indent=2))
     else:
@@ -928,16 +937,17 @@ def check(
         raise typer.Exit(EXIT_NO_GO)
 
 
-def _transit_remote(base_url: str, body: dict, timeout_s: float) -> dict:
-    """``POST /v1/transits`` on a service: the answer, at once or once its job is done."""
+def _answer_remote(base_url: str, path: str, body: dict, timeout_s: float, what: str) -> dict:
+    """``POST`` of a check or transit (``path``: ``/v1/ukc-checks``, ``/v1/transits``) on a
+    service: the answer, at once or once its job is done."""
     base, headers = _service_base(base_url)
-    answer = _service_http(f"{base}/v1/transits", json.dumps(body).encode("utf-8"),
+    answer = _service_http(f"{base}{path}", json.dumps(body).encode("utf-8"),
                            {**headers, "Content-Type": "application/json"})
     if "verdict" not in answer:  # 202: queued as a job
         with _batch_progress(sys.stderr.isatty()) as progress:
             _follow_job(f"{base}/v1/jobs/{answer['id']}", headers, timeout_s, progress,
-                        "transit job")
-        answer = _service_http(f"{base}/v1/transits/{answer['id']}", headers=headers)
+                        f"{what} job")
+        answer = _service_http(f"{base}{path}/{answer['id']}", headers=headers)
     return answer
 
 
@@ -970,7 +980,7 @@ def transit(
 
         answer = run_validated(TransitRequest, body, compute_transit)
     else:
-        answer = _transit_remote(url, body, timeout_s)
+        answer = _answer_remote(url, "/v1/transits", body, timeout_s, "transit")
     if csv_path is not None:
         csv_path.write_text(transit_csv(answer))
     if plot is not None:

@@ -49,10 +49,13 @@ def database_url(request, tmp_path):
 
 def make_client(database_url: str, tmp_path, api_keys: str = "", **overrides) -> TestClient:
     """A client of a service on ``database_url``; rate limits and job quotas are off unless
-    ``overrides`` set them (the tests that queue many jobs never run them)."""
+    ``overrides`` set them (the tests that queue many jobs never run them), and the inline
+    request budget is a hang guard (the estimate alone decides inline or job, whatever the
+    machine's speed) unless a test sets it."""
     upgrade_database(database_url)
     for name in ("rate_limit_per_minute", "quota_jobs", "quota_cases"):
         overrides.setdefault(name, 0)
+    overrides.setdefault("inline_budget_s", 1800.0)
     settings = Settings(api_keys=api_keys, database_url=database_url, data_dir=tmp_path,
                         **overrides)
     return TestClient(create_app(settings))

@@ -323,3 +323,23 @@ def test_the_supervisor_backs_off_a_worker_that_keeps_dying(settings, monkeypatc
     clock[0] += supervision.HEALTHY_AFTER_S  # a child that lived long starts the back-off anew
     boss._check(boss.slots[0])
     assert boss.slots[0].restart_at - clock[0] == 0.5
+
+
+def test_each_job_kind_names_the_module_that_registers_its_task():
+    from app.jobs import tasks
+
+    registered = dict(tasks.load_tasks())
+    assert set(registered) - {"probe"} == set(tasks.TASK_MODULES)
+    for kind, module in tasks.TASK_MODULES.items():
+        assert registered[kind].__module__ == module
+
+
+def test_a_starting_worker_imports_no_solver_until_its_first_job():
+    """A new or replaced worker beats (and is counted ready) within the time of its own
+    imports: the solver's (numpy, scipy, xarray) wait for a job that needs them."""
+    code = ("import sys\nimport app.cli\nfrom app.jobs import worker, runner, service, queue\n"
+            "from app.db import engine\n"
+            "print(sorted(m for m in ('numpy', 'scipy', 'xarray') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=600, check=True)  # a hang guard only
+    assert out.stdout.strip() == "[]", out.stdout + out.stderr

@@ -28,13 +28,11 @@ from schemathesis.specs.openapi.checks import positive_data_acceptance
 from tests.conftest import make_client
 
 _DIRECTORY = Path(tempfile.mkdtemp(prefix="ukc-fuzz-"))
-APP = make_client(f"sqlite:///{_DIRECTORY / 'fuzz.db'}", _DIRECTORY).app
+APP = make_client(f"sqlite:///{_DIRECTORY / 'fuzz.db'}", _DIRECTORY,
+                  inline_budget_s=2.0).app
+"""The service's own request budget: a check or transit that would compute longer is a job
+(202), so the POSTs of ``/v1/ukc-checks`` and ``/v1/transits`` are fuzzed like the rest."""
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)
-UNBOUNDED = "^/v1/(ukc-checks|transits)$"
-"""POSTs that still compute inside the request without a time budget (issue 16 item 6): a
-schema-valid safe-speed search with a passing ship runs an encounter per step, minutes on a
-loaded machine.  Left out of the all-checks run until the API bounds its compute; their GETs
-stay in."""
 
 pytestmark = pytest.mark.slow
 
@@ -62,7 +60,7 @@ def schema_valid_requests_are_accepted(ctx, response, case):
     return positive_data_acceptance(ctx, response, case)
 
 
-@schema.exclude(method="POST", path_regex=UNBOUNDED).parametrize()
+@schema.parametrize()
 @settings(max_examples=5, deadline=None, derandomize=True,
           phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
 def test_api_keeps_its_contract_under_every_check(case):

@@ -15,6 +15,7 @@ import random
 import subprocess
 import sys
 import threading
+import time
 import uuid
 from concurrent.futures import ThreadPoolExecutor
 from datetime import UTC, datetime, timedelta, timezone
@@ -218,6 +219,32 @@ def test_concurrent_upgrades_of_a_fresh_database_all_succeed(fresh_database_url,
     assert all(f"revision {head_revision()} (head)" in out for _, out, _ in outcomes)
     assert current_revision(fresh_database_url) == head_revision()
     assert TABLES <= table_names(fresh_database_url)
+
+
+def test_a_migrator_waits_for_a_stuck_migration_lock_only_so_long():
+    """A migration holding the lock (stuck, or slow) makes the next one fail after the lock
+    timeout, naming the lock, instead of hanging for ever; once it is released the next one
+    takes it at once."""
+    from app.db.migrate import MigrationLockTimeout, serialise_migrations
+
+    server_url = os.environ.get("UKC_TEST_POSTGRES_URL")
+    if not server_url:
+        pytest.skip("UKC_TEST_POSTGRES_URL not set: PostgreSQL suite skipped")
+    engine = make_engine(server_url)
+    try:
+        with engine.connect() as holder, holder.begin():
+            serialise_migrations(holder)
+            with engine.connect() as waiter, waiter.begin():
+                started = time.monotonic()
+                with pytest.raises(MigrationLockTimeout, match="migration lock"):
+                    serialise_migrations(waiter, timeout_s=0.5)
+                waited = time.monotonic() - started
+        assert waited >= 0.5  # it did wait (the bound is the lock_timeout, not a test clock)
+        with engine.connect() as waiter, waiter.begin():
+            serialise_migrations(waiter, timeout_s=0.5)  # free again: taken at once
+            assert waiter.exec_driver_sql("SHOW lock_timeout").scalar() == "0"
+    finally:
+        engine.dispose()
 
 
 def test_db_upgrade_default_is_sqlite_under_the_data_dir(tmp_path):

@@ -7,11 +7,8 @@ from __future__ import annotations
 
 import copy
 import json
-import os
-import socket
 import subprocess
 import sys
-import time
 import urllib.request
 import uuid
 
@@ -20,6 +17,7 @@ import pytest
 from app.schemas.transit import TRANSIT_EXAMPLE, TransitRequest
 from app.services.transit import compute_transit, estimated_work
 from tests.conftest import make_client
+from tests.faults import Serve, service_environment
 from tests.test_batches import run_one_job
 
 WINDOW = copy.deepcopy(TRANSIT_EXAMPLE)
@@ -112,54 +110,17 @@ def test_a_job_that_would_fail_on_its_input_is_refused_at_submission(jobs_client
     assert client.get("/v1/jobs").json()["total"] == 0
 
 
-def test_a_failed_transit_job_is_a_409_naming_its_error(jobs_client, monkeypatch):
-    client = jobs_client
-    job = client.post("/v1/transits", json=WINDOW).json()
-    from app.services import transit as transit_service
-
-    def broken(*args, **kwargs):
-        raise RuntimeError("solver exploded")
-
-    monkeypatch.setattr(transit_service, "compute_transit", broken)
-    with client.app.state.engine.begin() as connection:  # one attempt only
-        connection.exec_driver_sql("UPDATE jobs SET max_attempts = 1")
-    run_one_job(client)
-    failed = client.get(f"/v1/transits/{job['id']}")
-    assert failed.status_code == 409, failed.text
-    detail = failed.json()["detail"][0]
-    assert detail["type"] == "job_failed" and "solver exploded" in detail["reason"]
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def _healthy(port: int) -> bool:
-    try:
-        return urllib.request.urlopen(f"http://127.0.0.1:{port}/healthz", timeout=1).status == 200
-    except OSError:
-        return False
-
-
 @pytest.mark.slow
 def test_cli_transit_against_a_server_follows_the_job_to_the_answer(tmp_path):
-    port = free_port()
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UKC_")}
-    env.update({"UKC_PORT": str(port), "UKC_WORKERS": "1", "UKC_DATA_DIR": str(tmp_path),
-                "UKC_TRANSIT_INLINE_MAX_WORK": str(SMALL_BOUND), "UKC_LOG_LEVEL": "warning",
-                "UKC_JOB_HEARTBEAT_S": "0.5", "UKC_RATE_LIMIT_PER_MINUTE": "0"})
-    server = subprocess.Popen([sys.executable, "-m", "app.cli", "serve"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    serve = Serve(service_environment(UKC_WORKERS="1", UKC_DATA_DIR=str(tmp_path),
+                                      UKC_TRANSIT_INLINE_MAX_WORK=str(SMALL_BOUND),
+                                      UKC_JOB_HEARTBEAT_S="0.5"), tmp_path / "serve.log")
+    env = serve.env
     try:
-        deadline = time.monotonic() + 120  # a hang guard
-        while not _healthy(port):
-            assert server.poll() is None and time.monotonic() < deadline, "no server"
-            time.sleep(0.2)
+        serve.start()
         request = tmp_path / "t.json"
         request.write_text(json.dumps(WINDOW))
-        url = f"http://127.0.0.1:{port}"
+        url = f"http://127.0.0.1:{serve.port}"
         run = lambda *args: subprocess.run(  # noqa: E731
             [sys.executable, "-m", "app.cli", "transit", str(request), "--url", url, *args],
             capture_output=True, text=True, timeout=1800, env=env)  # a hang guard only
@@ -181,8 +142,4 @@ def test_cli_transit_against_a_server_follows_the_job_to_the_answer(tmp_path):
         bad = run()
         assert bad.returncode == 2 and "window" in bad.stderr
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=40)
-        except subprocess.TimeoutExpired:
-            server.kill()
+        serve.stop()

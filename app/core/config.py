@@ -56,6 +56,14 @@ class Settings(BaseSettings):
                                            "transit answered inline by `POST /v1/transits`, in "
                                            "calm point checks (about 2 ms each); a larger one "
                                            "runs as a job (202).")
+    check_inline_max_work: float = Field(5000.0, description="Largest estimated work of a "
+                                         "point check answered inline by `POST "
+                                         "/v1/ukc-checks`, in calm open-water point checks "
+                                         "(about 0.2 ms each); a larger one runs as a job "
+                                         "(202).")
+    inline_budget_s: float = Field(2.0, gt=0.0, description="Longest an inline check or "
+                                   "transit computes within its request, s; one that runs "
+                                   "past it is queued as a job (202).")
     workers: int = Field(1, description="Worker processes `ukc serve` starts beside the API.")
     ready_min_workers: int | None = Field(None, description="Live workers (beaten within "
                                           "`job_stale_s`) `/readyz` requires; empty: 1 under "

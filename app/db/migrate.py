@@ -11,7 +11,10 @@ the migration transaction first takes a transaction-level advisory lock
 (``pg_advisory_xact_lock``, key ``MIGRATION_LOCK_KEY`` and the schema migrated), released when
 it commits or rolls back — hence only once its schema is visible to the next migrator, which
 then finds the database at head and does nothing; on SQLite the transaction begins with
-``BEGIN IMMEDIATE`` (the database's write lock, waited for up to the busy timeout).
+``BEGIN IMMEDIATE`` (the database's write lock, waited for up to the busy timeout).  A
+migrator waits for the lock at most ``MIGRATION_LOCK_TIMEOUT_S`` (PostgreSQL's
+``lock_timeout``, for this transaction only), then fails naming the lock, rather than hang
+behind a migrator that is itself stuck.
 """
 
 from __future__ import annotations
@@ -32,6 +35,15 @@ MIGRATION_LOCK_KEY = 0x756B63  # "ukc": the advisory-lock class of schema migrat
 """First key of the PostgreSQL advisory lock serialising migrations; the second is a hash of
 the schema migrated, so migrations of different schemas of one database do not wait for each
 other."""
+
+
+MIGRATION_LOCK_TIMEOUT_S = 600.0
+"""Longest a migration waits for another's lock, s (a schema upgrade takes seconds; one that
+holds the lock for ten minutes is stuck)."""
+
+
+class MigrationLockTimeout(RuntimeError):
+    """Another migration held the migration lock for longer than the timeout."""
 
 
 def migrations_directory() -> Path:
@@ -68,18 +80,34 @@ def migration_connection(engine: Engine) -> Connection:
     return engine.connect().execution_options(sqlite_immediate=True)
 
 
-def serialise_migrations(connection: Connection) -> None:
+def serialise_migrations(connection: Connection,
+                         timeout_s: float = MIGRATION_LOCK_TIMEOUT_S) -> None:
     """Wait for, then hold until the end of ``connection``'s transaction, the lock that only one
     migration of the schema holds at a time.
 
-    On PostgreSQL: ``pg_advisory_xact_lock(MIGRATION_LOCK_KEY, hashtext(current_schema()))``.
-    On SQLite nothing is done here: a ``migration_connection`` holds the write lock from
-    ``BEGIN``.  Call it before reading the revision the database is at.
+    On PostgreSQL: ``pg_advisory_xact_lock(MIGRATION_LOCK_KEY, hashtext(current_schema()))``,
+    waited for at most ``timeout_s`` seconds (``SET LOCAL lock_timeout``; then
+    :class:`MigrationLockTimeout`).  On SQLite nothing is done here: a
+    ``migration_connection`` holds the write lock from ``BEGIN``.  Call it before reading the
+    revision the database is at.
     """
-    if connection.dialect.name == "postgresql":
+    if connection.dialect.name != "postgresql":
+        return
+    from sqlalchemy.exc import OperationalError
+
+    connection.execute(text(f"SET LOCAL lock_timeout = '{int(timeout_s * 1000)}ms'"))
+    try:
         connection.execute(text("SELECT pg_advisory_xact_lock(:key, "
                                 "hashtext(coalesce(current_schema(), '')))"),
                            {"key": MIGRATION_LOCK_KEY})
+    except OperationalError as exc:
+        if "lock timeout" not in str(exc):
+            raise
+        raise MigrationLockTimeout(
+            f"another migration has held the migration lock (pg_advisory_xact_lock "
+            f"{MIGRATION_LOCK_KEY}) for more than {timeout_s:g} s: is one stuck? (see "
+            "pg_locks where locktype = 'advisory')") from exc
+    connection.execute(text("SET LOCAL lock_timeout = 0"))
 
 
 def _run(url: str | URL, operation, revision: str) -> None:

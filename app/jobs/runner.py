@@ -25,7 +25,7 @@ from sqlalchemy import select, update
 from app.core.logging import get_logger
 from app.db import repository
 from app.db.engine import session_scope
-from app.jobs.tasks import TASKS, JobCancelled, JobContext
+from app.jobs.tasks import JobCancelled, JobContext, task_for
 from app.models import Job, utc_now
 from app.services.job_results import split_result
 from solver.errors import SolverError
@@ -102,9 +102,9 @@ def run_job(engine, job_id: str, worker_id: str, heartbeat_s: float = 5.0) -> st
                          api_key_id=job.api_key_id, engine=engine, report=report,
                          tenant=job.tenant)
     log.info("job started", job_id=job_id, kind=job.kind, attempt=attempt)
-    task = TASKS.get(job.kind)
     try:
         with _Heartbeat(engine, job_id, attempt, heartbeat_s):
+            task = task_for(job.kind)
             if task is None:
                 raise RuntimeError(f"no task for job kind {job.kind!r} in this worker")
             result = task(context)

@@ -31,7 +31,7 @@ from sqlalchemy import func, select, update
 from app.core.logging import get_logger
 from app.db import repository
 from app.db.engine import session_scope
-from app.jobs.tasks import TASKS
+from app.jobs.tasks import known_kind
 from app.models import DEFAULT_TENANT, Job, utc_now
 from solver.errors import InputError
 
@@ -112,7 +112,7 @@ def submit_job(engine, queue, kind: str, payload: dict, api_key_id: str | None =
     :class:`QuotaExceeded` is raised (nothing stored) when this job of ``cases`` cases would
     exceed it.
     """
-    if kind not in TASKS:
+    if not known_kind(kind):
         raise ValueError(f"unknown job kind {kind!r}")
     bind = engine if quota is None else engine.execution_options(sqlite_immediate=True)
     with session_scope(bind) as session:

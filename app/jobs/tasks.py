@@ -18,16 +18,32 @@ from typing import Any
 from app.models.tenant import DEFAULT_TENANT
 
 TASKS: dict[str, Callable[[JobContext], dict]] = {}
-TASK_MODULES = ("app.jobs.batch_tasks", "app.jobs.panel_tasks", "app.jobs.transit_tasks")
-"""Modules whose import registers further tasks (``load_tasks`` imports them)."""
+TASK_MODULES = {"batch": "app.jobs.batch_tasks", "panel_run": "app.jobs.panel_tasks",
+                "transit": "app.jobs.ukc_tasks", "ukc_check": "app.jobs.ukc_tasks"}
+"""The module whose import registers the task of each job kind (besides ``probe``, here).  A
+worker imports one when it first meets a job of that kind, not at start: the solver's
+imports (numpy, scipy, xarray: seconds on a loaded machine) would otherwise delay every new
+or replaced worker's first heartbeat."""
+
+
+def known_kind(kind: str) -> bool:
+    """Whether jobs of ``kind`` have a task (without importing it)."""
+    return kind in TASKS or kind in TASK_MODULES
+
+
+def task_for(kind: str) -> Callable[[JobContext], dict] | None:
+    """The task of jobs of ``kind``, its module imported on first use (``None``: unknown)."""
+    if kind not in TASKS and kind in TASK_MODULES:
+        import importlib
+
+        importlib.import_module(TASK_MODULES[kind])
+    return TASKS.get(kind)
 
 
 def load_tasks() -> dict[str, Callable[[JobContext], dict]]:
     """Import every task module and return the registry."""
-    import importlib
-
-    for module in TASK_MODULES:
-        importlib.import_module(module)
+    for kind in TASK_MODULES:
+        task_for(kind)
     return TASKS
 
 

@@ -103,10 +103,8 @@ def run_worker(settings, stop: threading.Event | None = None, parent_pid: int | 
     from app.jobs.queue import get_queue
     from app.jobs.runner import run_job
     from app.jobs.service import enqueue, enqueue_lost_jobs, reap_stale_jobs
-    from app.jobs.tasks import load_tasks
 
     configure_logging(settings)
-    load_tasks()
     log = get_logger("ukc.worker")
     stop = stop or _signal_stop()
     engine, queue = get_engine(settings), get_queue(settings)

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Discriminator, Field, Tag, model_validator
 
-from app.schemas.base import RequestModel, ResponseModel
+from app.schemas.base import JobStateOut, RequestModel, ResponseModel
 from app.schemas.encounter import ENCOUNTER_EXAMPLE, EncounterRequest, EncounterResponse
 from app.schemas.ship import HullSpec
 from app.schemas.units import (
@@ -299,24 +299,10 @@ class PanelWavesResultOut(ResponseModel):
     dataset_ref: str = Field(description="The labelled dataset as netCDF (GET).")
 
 
-class PanelRunOut(ResponseModel):
+class PanelRunOut(JobStateOut):
     """A panel run: its job, and its result once done."""
 
-    id: str
-    kind: str
     problem: str
-    status: str
-    progress: float
-    message: str | None
-    error: str | None
-    attempts: int
-    max_attempts: int
-    result_ref: str | None
-    created_at: str | None
-    started_at: str | None
-    finished_at: str | None
-    heartbeat_at: str | None
-    cancel_requested: bool
     cached: bool = Field(False, description="An identical run was already queued, running or "
                          "done: this is that run.")
     result: PanelEncounterResultOut | PanelWavesResultOut | None = None

@@ -367,23 +367,3 @@ class TransitResponse(ResponseModel):
     timings: dict[str, float]
 
 
-class TransitJobOut(ResponseModel):
-    """A transit queued as a job (``POST /v1/transits`` answered 202), as ``GET
-    /v1/jobs/{id}`` shows it; its answer is at ``result_ref`` (``/v1/transits/{id}``) once
-    ``status`` is ``done``."""
-
-    id: str = Field(description="The job's id, which the stored transit keeps.")
-    kind: Literal["transit"]
-    status: Literal["queued", "running", "done", "failed", "cancelled"]
-    progress: float = Field(ge=0.0, le=1.0, description="Fraction of the route points checked.")
-    message: str | None
-    error: str | None
-    attempts: int
-    max_attempts: int
-    result_ref: str | None
-    created_at: str | None
-    started_at: str | None
-    finished_at: str | None
-    heartbeat_at: str | None
-    cancel_requested: bool
-    cached: bool = Field(description="An identical transit's job, queued before.")

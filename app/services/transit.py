@@ -10,25 +10,18 @@ from datetime import UTC, datetime
 
 import numpy as np
 
-from app.db import repository
-from app.db.engine import session_scope
-from app.jobs.service import job_out, submit_job
-from app.models import DEFAULT_TENANT
 from app.schemas.transit import TransitRequest, TransitResponse
 from app.schemas.ukc import UkcCheckRequest
 from app.services.canonical import canonical_hull, rounded
 from app.services.finite import ensure_finite
-from app.services.ships import NotFound
 from app.services.squat import build_channel
-from app.services.ukc import (
-    build_case,
-    cached_answer,
+from app.services.stored_answers import (
+    Computation,
     list_results,
-    sea_state,
-    store_answer,
-    stored_result,
-    through_cache,
+    post_answer,
+    stored_or_pending,
 )
+from app.services.ukc import build_case, sea_state
 from solver.constants import knots_to_m_s, m_s_to_knots
 from solver.errors import InputError
 from solver.ukc.tide import Constituent, HarmonicTide, WaterLevelSeries
@@ -45,9 +38,6 @@ from solver.ukc.transit import (
 
 MODEL_VERSION = "ukc-transit/1"
 JOB_KIND = "transit"
-RESULT_REF = "/v1/transits/{id}"
-MODES = ("auto", "inline", "job")
-"""``?mode=`` of ``POST /v1/transits``: by the estimated work, always inline, always a job."""
 
 WAVES_WORK = 4.0
 """Work of one route point's check with waves (closed-form motions), in calm checks
@@ -55,8 +45,6 @@ WAVES_WORK = 4.0
 EVALUATIONS_PER_CHECK = 1000.0
 """Departure x route point evaluations of the swept water level done in the time of one calm
 check (about 2 us each, the answer's own size included)."""
-PROGRESS_REPORTS = 50
-"""At most this many progress reports of a transit job (each is a database write)."""
 
 
 def _posix(moment: datetime) -> float:
@@ -200,11 +188,12 @@ def estimated_work(request: TransitRequest) -> float:
     return checks + evaluated * departures(request) / EVALUATIONS_PER_CHECK
 
 
-def compute_transit(request: TransitRequest, progress=None) -> dict:
+def compute_transit(request: TransitRequest, progress=None, context=None) -> dict:
     """The answer to a resolved ``POST /v1/transits`` (without ``id``/``cached``).
 
-    ``progress``, if given, is called as ``progress(fraction, message)`` as the route points
-    are checked (a job's ``ctx.progress``, which may raise to stop it).
+    ``progress``, if given, is called as ``progress(fraction, message)`` as each route point
+    is checked (a job's progress, or the request budget: it may raise to stop it);
+    ``context`` is not used (a transit reads nothing stored).
 
     Raises
     ------
@@ -219,11 +208,8 @@ def compute_transit(request: TransitRequest, progress=None) -> dict:
     window_out = None
     report = None
     if progress is not None:
-        every = max(1, len(transit.points) // PROGRESS_REPORTS)
-
         def report(done: int, total: int) -> None:
-            if done % every == 0 or done == total:
-                progress(0.95 * done / total, f"route point {done} of {total}")
+            progress(0.95 * done / total, f"route point {done} of {total}")
     if request.departure is not None:
         answer = evaluate_departure(transit, _posix(request.departure), progress=report)
         kind, verdict, warnings = "departure", answer.verdict, answer.warnings
@@ -264,53 +250,6 @@ def canonical_transit(request: TransitRequest) -> dict:
     return {"model": MODEL_VERSION, "problem": "transit", **rounded(data)}
 
 
-def transit_through_cache(session_factory, request: TransitRequest,
-                          api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
-                          ships_of: str | None = None) -> tuple[dict, bool]:
-    """``POST /v1/transits`` through the cache (:func:`app.services.ukc.through_cache`)."""
-    return through_cache(session_factory, request, "transit", canonical_transit,
-                         compute_transit, ("ship",), api_key_id, tenant=tenant,
-                         ships_of=ships_of)
-
-
-def post_transit(engine, queue, request: TransitRequest, mode: str = "auto",
-                 inline_max_work: float = 500.0, api_key_id: str | None = None,
-                 max_attempts: int = 3, tenant: str = DEFAULT_TENANT,
-                 ships_of: str | None = None, quota=None) -> tuple[dict, int]:
-    """``POST /v1/transits``: the answer and its HTTP status, or the job and 202.
-
-    A transit stored before is served from the cache (200).  Otherwise it is computed here
-    (201) when ``mode`` is ``inline``, or ``auto`` and its :func:`estimated_work` is at most
-    ``inline_max_work``; else it is checked as far as it can be without the solver's checks
-    (route, water level covering the passage, channels, speeds: a 422 now, not a failed job)
-    and queued as a job of kind ``transit`` (202; an identical transit queued or running is
-    answered with its job, ``cached: true``).  The job stores its answer where an inline one
-    is stored, under the job's id, so ``GET /v1/transits/{job id}`` serves it once done.
-    ``tenant`` owns the answer or the job; stored ships are those of ``ships_of``; ``quota``
-    (``app.jobs.service.Quota``) bounds the tenant's queued jobs.
-    """
-    factory = lambda: session_scope(engine)  # noqa: E731
-    resolved, key, answer = cached_answer(factory, request, canonical_transit, ("ship",),
-                                          tenant=tenant, ships_of=ships_of)
-    if answer is not None:
-        return answer, 200
-    if mode == "inline" or (mode == "auto" and estimated_work(resolved) <= inline_max_work):
-        answer, created = store_answer(factory, key, "transit", request, resolved,
-                                       compute_transit(resolved), api_key_id=api_key_id,
-                                       tenant=tenant)
-        return answer, 201 if created else 200
-    check_transit(resolved)
-    with factory() as session:
-        existing = repository.find_live_job(session, JOB_KIND, key, tenant=tenant)
-        if existing is not None and existing.status != "done":
-            return {**job_out(existing), "cached": True}, 202
-    job = submit_job(engine, queue, JOB_KIND, {"request": resolved.model_dump(
-        mode="json", by_alias=True, exclude_none=True), "request_hash": key},
-        api_key_id=api_key_id, max_attempts=max_attempts, request_hash=key,
-        result_ref=RESULT_REF, tenant=tenant, cases=len(request.route.points), quota=quota)
-    return {**job, "cached": False}, 202
-
-
 def check_transit(request: TransitRequest) -> None:
     """Refuse (``SolverError``) what the transit would refuse before its first check: the
     route, channels and speeds, and a water level that does not cover every departure's
@@ -325,57 +264,23 @@ def check_transit(request: TransitRequest) -> None:
     transit.water_level.covers(first, last + float(offsets[-1]))
 
 
-def run_transit_job(payload: dict, session_factory, job_id: str, api_key_id: str | None,
-                    progress=None, tenant: str = DEFAULT_TENANT) -> dict:
-    """The ``transit`` job: compute the queued request and store it under the job's id (or
-    find it stored already, by an earlier attempt or an identical inline request).  Returns
-    the job's result document: ``transit_id``, ``verdict`` and whether it was ``cached``;
-    the answer is owned by the job's ``tenant``."""
-    import json
-
-    request = TransitRequest.model_validate_json(json.dumps(payload["request"]))
-    key = payload["request_hash"]
-    with session_factory() as session:
-        row = repository.find_ukc_check(session, key)
-        if row is not None:
-            repository.own_ukc_check(session, row.id, tenant)
-            return {"transit_id": row.id, "verdict": row.verdict, "cached": True}
-    answer = compute_transit(request, progress=progress)
-    stored, created = store_answer(session_factory, key, "transit", request, request, answer,
-                                   api_key_id=api_key_id, job_id=job_id, result_id=job_id,
-                                   tenant=tenant)
-    return {"transit_id": stored["id"], "verdict": stored["verdict"], "cached": not created}
+TRANSIT = Computation(
+    kind="transit", job_kind=JOB_KIND, label="transit", id_field="transit_id",
+    request_model=TransitRequest, canonical=canonical_transit, compute=compute_transit,
+    ship_fields=lambda request: ("ship",), estimated_work=estimated_work,
+    check_queued=check_transit, cases=lambda request: len(request.route.points))
+"""How a transit is computed, estimated and queued (:mod:`app.services.stored_answers`)."""
 
 
-class TransitPending(Exception):
-    """The transit's job is not done: ``job`` (as the API shows it) says how far it is."""
-
-    def __init__(self, job: dict):
-        super().__init__(job["status"])
-        self.job = job
+def post_transit(engine, queue, request: TransitRequest, **options) -> tuple[dict, int]:
+    """``POST /v1/transits``: :func:`app.services.stored_answers.post_answer` of
+    :data:`TRANSIT`."""
+    return post_answer(TRANSIT, engine, queue, request, **options)
 
 
 def stored_transit(session, transit_id: str, tenant: str | None = None) -> dict:
-    """A stored transit by id -- its own, or the id of the job that computes it (of
-    ``tenant`` when given).
-
-    Raises
-    ------
-    NotFound
-        No transit and no transit job of that id.
-    TransitPending
-        The job is queued or running, failed or was cancelled.
-    """
-    try:
-        return stored_result(session, transit_id, "transit", tenant)
-    except NotFound:
-        job = repository.get_job(session, transit_id, tenant=tenant, with_result=True)
-        if job is None or job.kind != JOB_KIND:
-            raise
-        result = job.result if job.status == "done" else None
-        if result and result.get("transit_id") and result["transit_id"] != transit_id:
-            return stored_result(session, result["transit_id"], "transit", tenant)
-        raise TransitPending(job_out(job)) from None
+    """A stored transit, or the state of the job computing it (``ResultPending``)."""
+    return stored_or_pending(TRANSIT, session, transit_id, tenant)
 
 
 def list_transits(session, limit: int, offset: int, ship: str | None,

@@ -5,15 +5,18 @@ from __future__ import annotations
 
 import time
 
-from app.db import repository
-from app.models import DEFAULT_TENANT
 from app.schemas.ukc import UkcCheckRequest, UkcCheckResponse
 from app.schemas.water import WaterSpec
-from app.services.canonical import canonical_hull, request_hash, rounded
+from app.services.canonical import canonical_hull, rounded
 from app.services.finite import ensure_finite
 from app.services.hulls import build_hull
-from app.services.ships import NotFound, resolve_stored_ships
 from app.services.squat import build_water
+from app.services.stored_answers import (
+    Computation,
+    list_results,
+    post_answer,
+    stored_or_pending,
+)
 from solver.constants import knots_to_m_s
 from solver.errors import InputError, SolverError
 from solver.hull import OffsetsTable
@@ -29,11 +32,14 @@ from solver.ukc import (
     check_ukc,
     max_draft,
     max_speed,
+    search_evaluations,
     speed_table,
 )
 from solver.ukc.policy import DEFAULT_EXPOSURE_S
 
 MODEL_VERSION = "ukc-check/1"
+JOB_KIND = "ukc_check"
+"""Kind of the job of a check too large for one request."""
 
 
 def build_policy(spec) -> Policy:
@@ -146,9 +152,14 @@ class _DvkSea:
         self.components = components
 
 
-def compute_check(request: UkcCheckRequest, wave_runs=None) -> dict:
+def compute_check(request: UkcCheckRequest, wave_runs=None, progress=None,
+                  context: dict | None = None) -> dict:
     """The answer to a resolved ``POST /v1/ukc-checks`` (without ``id``/``cached``);
-    ``wave_runs`` as :func:`build_case`.
+    ``wave_runs`` as :func:`build_case` (default: the wave runs of ``context["tenant"]`` in
+    ``context["engine"]``, :func:`app.services.panel_runs.wave_run_raos`).
+
+    ``progress``, if given, is called as ``progress(fraction, message)`` before each check
+    the searches make (a job's progress, or the request budget: it may raise to stop).
 
     Raises
     ------
@@ -158,26 +169,42 @@ def compute_check(request: UkcCheckRequest, wave_runs=None) -> dict:
         returned or stored, :func:`app.services.finite.ensure_finite`).
     """
     start = time.perf_counter()
+    if wave_runs is None and context is not None:
+        from app.services.panel_runs import wave_run_raos
+
+        def wave_runs(run_id, hull, depth):
+            return wave_run_raos(context["engine"], run_id, context["tenant"], hull, depth)
     case, defaults = build_case(request, wave_runs=wave_runs)
+    outputs = request.outputs
+    total = search_evaluations(case.site.depth_m, case.ship.speed_m_s, case.waves is not None,
+                               speed=outputs.max_speed, draft=outputs.max_draft,
+                               table=outputs.speed_table)
+    done = [0]
+
+    def step() -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(min(done[0] / total, 0.99), f"check {done[0]} of about {total}")
     built = time.perf_counter()
+    step()
     result = check_ukc(case)
     checked = time.perf_counter()
     timings = {"build_ms": (built - start) * 1e3, "check_ms": (checked - built) * 1e3}
     answer_speed = None
-    if request.outputs.max_speed:
+    if outputs.max_speed:
         t = time.perf_counter()
-        answer_speed = max_speed(case, upper_kn=None)
+        answer_speed = max_speed(case, upper_kn=None, on_evaluation=step)
         timings["max_speed_ms"] = (time.perf_counter() - t) * 1e3
     answer_draft = None
-    if request.outputs.max_draft:
+    if outputs.max_draft:
         t = time.perf_counter()
-        answer_draft = max_draft(case)
+        answer_draft = max_draft(case, on_evaluation=step)
         timings["max_draft_ms"] = (time.perf_counter() - t) * 1e3
     table = []
-    if request.outputs.speed_table:
+    if outputs.speed_table:
         t = time.perf_counter()
         table = [{"speed_kn": kn, "net_ukc_m": ukc, "verdict": verdict}
-                 for kn, ukc, verdict in speed_table(case)]
+                 for kn, ukc, verdict in speed_table(case, on_evaluation=step)]
         timings["speed_table_ms"] = (time.perf_counter() - t) * 1e3
     timings["total_ms"] = (time.perf_counter() - start) * 1e3
     least = next(p for p in result.points if p.name == "least")
@@ -216,92 +243,70 @@ def canonical_check(request: UkcCheckRequest) -> dict:
     return {"model": MODEL_VERSION, "problem": "ukc_check", **rounded(data)}
 
 
-def cached_answer(session_factory, request, canonical, fields: tuple[str, ...],
-                  tenant: str = DEFAULT_TENANT, ships_of: str | None = None):
-    """``(resolved, key, answer)``: the request with its stored ships resolved (``fields``;
-    only those of ``ships_of`` when given), the hash of its canonical form, and the stored
-    answer to it (``None`` if there is none; when there is one, ``tenant`` is recorded as an
-    owner of it, in a transaction of its own)."""
-    with session_factory() as session:
-        resolved = resolve_stored_ships(request, session, fields=fields, tenant=ships_of)
-        key = request_hash(canonical(resolved))
-        row = repository.find_ukc_check(session, key)
-        if row is None:
-            return resolved, key, None
-        owned = repository.owns_ukc_check(session, row.id, tenant)
-        answer = {**row.result, "id": row.id, "cached": True, "ship_name": request.ship.name}
-        row_id = row.id
-    if not owned:  # in a transaction of its own, opened by the write
-        with session_factory() as writer:
-            repository.own_ukc_check(writer, row_id, tenant)
-    return resolved, key, answer
+WAVES_WORK = 9.0
+"""Work of the wave allowance in one check, in calm open-water checks (strip-theory
+motions, Series 60-like hull: about 1.8 ms against 0.2 ms)."""
+SECTION_TABLE_WORK = 60.0
+"""Building a hull's section table in one depth for the motions (about 12 ms), once."""
+CHANNEL_WORK = {"open": 1.0, "canal": 3.0, "dredged": 65.0}
+"""One check's squat in each kind of water, in calm open-water checks (the dredged
+channel's trench correction is a long FFT per source)."""
+PASSING_WORK = {"open": 46.0, "canal": 135.0, "dredged": 550.0}
+"""One check with a passing ship (the encounter's squat history) in each kind of water."""
 
 
-def store_answer(session_factory, key: str, kind: str, request, resolved, answer: dict,
-                 api_key_id: str | None = None, job_id: str | None = None,
-                 result_id: str | None = None, tenant: str = DEFAULT_TENANT
-                 ) -> tuple[dict, bool]:
-    """Store a computed check or transit (once, even when two requests race) for ``tenant``:
-    the answer as served (``id``, ``cached``) and whether this call stored it."""
-    with session_factory() as session:
-        row, created = repository.store_ukc_check(
-            session, key, kind, request.model_dump(mode="json", by_alias=True), answer,
-            verdict=answer["verdict"], ship_name=resolved.ship.name, api_key_id=api_key_id,
-            job_id=job_id, id=result_id, tenant=tenant)
-        return {**row.result, "id": row.id, "cached": not created}, created
+def estimated_work(request: UkcCheckRequest) -> float:
+    """The work of a resolved check request in calm open-water point checks (about 0.2 ms
+    each on the reference machine), before building it: the checks the searches make
+    (:func:`solver.ukc.search_evaluations`) times the cost of one, by the water, a passing
+    ship and the waves (the constants above, measured with ``bench/bench_ukc.py``'s
+    cases)."""
+    water = request.water
+    kind = water.channel.kind if water.channel is not None else "open"
+    waves = request.waves is not None and any(c.significant_height_m > 0
+                                              for c in request.waves.all_components())
+    count = search_evaluations(max(water.depth_now_m(), 0.01),
+                               knots_to_m_s(request.ship.speed_kn), waves,
+                               speed=request.outputs.max_speed,
+                               draft=request.outputs.max_draft,
+                               table=request.outputs.speed_table)
+    one = (PASSING_WORK if request.other is not None else CHANNEL_WORK).get(kind, 1.0)
+    if waves and request.methods.motions != "dvk":
+        one += WAVES_WORK
+    return count * one + (SECTION_TABLE_WORK if waves else 0.0)
 
 
-def through_cache(session_factory, request, kind: str, canonical, compute,
-                  fields: tuple[str, ...], api_key_id: str | None = None,
-                  tenant: str = DEFAULT_TENANT, ships_of: str | None = None
-                  ) -> tuple[dict, bool]:
-    """The answer to a check (``kind`` ``point``) or transit request and whether it was newly
-    computed: stored ships resolved (``fields``; only those of ``ships_of`` when given), the
-    canonical form's hash looked up, else ``compute`` run and the answer stored (once, even
-    when two requests race).  The cache is shared; ``tenant`` is recorded as an owner of the
-    stored row either way (it appears in that tenant's list)."""
-    resolved, key, answer = cached_answer(session_factory, request, canonical, fields,
-                                          tenant=tenant, ships_of=ships_of)
-    if answer is not None:
-        return answer, False
-    return store_answer(session_factory, key, kind, request, resolved, compute(resolved),
-                        api_key_id=api_key_id, tenant=tenant)
+def check_ship_fields(request: UkcCheckRequest) -> tuple[str, ...]:
+    return ("ship",) + (("other",) if request.other else ())
 
 
-def check_through_cache(session_factory, request: UkcCheckRequest,
-                        api_key_id: str | None = None, tenant: str = DEFAULT_TENANT,
-                        ships_of: str | None = None, wave_runs=None) -> tuple[dict, bool]:
-    """``POST /v1/ukc-checks`` through the cache (:func:`through_cache`); ``wave_runs`` as
-    :func:`build_case`."""
-    fields = ("ship",) + (("other",) if request.other else ())
-    return through_cache(session_factory, request, "point", canonical_check,
-                         lambda resolved: compute_check(resolved, wave_runs=wave_runs),
-                         fields, api_key_id, tenant=tenant, ships_of=ships_of)
+def check_before_queueing(request: UkcCheckRequest) -> None:
+    """Refuse (``SolverError``) what the check refuses before its first step: build the case
+    (the hulls, the water, the policy, the waves) without checking; a wave run is not read
+    (it was checked readable before the cache)."""
+    if request.methods.motions == "panel":
+        request = request.model_copy(update={"methods": request.methods.model_copy(
+            update={"motions": "fast"})})
+    build_case(request)
 
 
-def stored_result(session, result_id: str, kind: str, tenant: str | None = None) -> dict:
-    """A stored check (``kind`` ``point``) or transit by id (one ``tenant`` asked for, when
-    given); :class:`NotFound` if none."""
-    row = repository.get_ukc_check(session, result_id, kind=kind, tenant=tenant)
-    if row is None:
-        what = "UKC check" if kind == "point" else kind
-        raise NotFound(f"no stored {what} {result_id!r}")
-    return {**row.result, "id": row.id, "cached": True}
+CHECK = Computation(
+    kind="point", job_kind=JOB_KIND, label="UKC check", id_field="check_id",
+    request_model=UkcCheckRequest, canonical=canonical_check, compute=compute_check,
+    ship_fields=check_ship_fields, estimated_work=estimated_work,
+    check_queued=check_before_queueing, cases=lambda request: 1)
+"""How a point check is computed, estimated and queued (:mod:`app.services.stored_answers`)."""
+
+
+def post_check(engine, queue, request: UkcCheckRequest, **options) -> tuple[dict, int]:
+    """``POST /v1/ukc-checks``: :func:`app.services.stored_answers.post_answer` of
+    :data:`CHECK`."""
+    return post_answer(CHECK, engine, queue, request, **options)
 
 
 def stored_check(session, check_id: str, tenant: str | None = None) -> dict:
-    return stored_result(session, check_id, "point", tenant)
-
-
-def list_results(session, kind: str, limit: int, offset: int, ship: str | None,
-                 verdict: str | None = None, tenant: str | None = None) -> dict:
-    """Stored checks or transits (those ``tenant`` asked for, when given), newest first
-    (without their answers)."""
-    rows, total = repository.list_ukc_checks(session, kind, limit, offset, ship, verdict,
-                                             tenant=tenant)
-    return {"items": [{"id": r.id, "created_at": r.created_at.isoformat(),
-                       "ship_name": r.ship_name, "verdict": r.verdict} for r in rows],
-            "total": total, "limit": limit, "offset": offset}
+    """A stored check, or the state of the job computing it (``ResultPending``)."""
+    return stored_or_pending(CHECK, session, check_id, tenant)
 
 
 def list_checks(session, limit: int, offset: int, ship: str | None,

@@ -27,6 +27,7 @@ from solver.ukc.check import (
     check_ukc,
     max_draft,
     max_speed,
+    search_evaluations,
     speed_table,
 )
 from solver.ukc.heel import bilge_drop_m, heel_from_wind_rad, heel_in_turn_rad
@@ -42,5 +43,6 @@ __all__ = [
     "POLICY_PRESETS", "HeelInput", "KeelPoint", "Methods", "PassingInput", "Policy", "Site",
     "UkcCase", "UkcResult", "UkcShip", "bilge_drop_m", "check_ukc", "fresh_water_sinkage_m",
     "heel_from_wind_rad", "heel_in_turn_rad", "max_draft", "max_speed",
-    "metacentric_height_m", "refloat_wall_sided", "speed_table", "transverse_metacentre_m",
+    "metacentric_height_m", "refloat_wall_sided", "search_evaluations", "speed_table",
+    "transverse_metacentre_m",
 ]

@@ -738,41 +738,64 @@ MAX_SEARCH_SPEED_KN = 40.0
 """Upper end of the safe-speed search, kn."""
 
 
-def max_speed(case: UkcCase, upper_kn: float | None = None) -> float | None:
+def _search_upper_kn(depth_m: float) -> float:
+    """The top of the safe-speed search: the lower of :data:`MAX_SEARCH_SPEED_KN` and the
+    depth Froude number 0.9 (where the transcritical band begins), kn."""
+    critical = 0.9 * math.sqrt(GRAVITY_M_S2 * depth_m) / KNOT_M_S
+    return min(MAX_SEARCH_SPEED_KN, critical)
+
+
+def _counted(on_evaluation: Callable[[], None] | None, passes: Callable[..., bool]):
+    """``passes`` with ``on_evaluation`` called before each of its checks."""
+    if on_evaluation is None:
+        return passes
+
+    def counted(*args, **kwargs) -> bool:
+        on_evaluation()
+        return passes(*args, **kwargs)
+    return counted
+
+
+def max_speed(case: UkcCase, upper_kn: float | None = None, *,
+              on_evaluation: Callable[[], None] | None = None) -> float | None:
     """Highest speed on a 0.1-kn grid at which the check passes, kn (``None`` if it fails
     even at rest).
 
     The net UKC falls with speed (squat grows as ``U^2 / sqrt(1 - Fh^2)``), so the grid from
-    rest to ``upper_kn`` (default: the lower of 40 kn and the depth Froude number 0.9, where
-    the transcritical band begins) is bisected; a refused speed (transcritical) fails.
+    rest to ``upper_kn`` (default :func:`_search_upper_kn`) is bisected; a refused speed
+    (transcritical) fails.  ``on_evaluation``, if given, is called before each check (at
+    most :func:`search_evaluations` of them); it may raise to stop the search.
     """
+    passes = _counted(on_evaluation, _passes)
     if upper_kn is None:
-        critical = 0.9 * math.sqrt(GRAVITY_M_S2 * case.site.depth_m) / KNOT_M_S
-        upper_kn = min(MAX_SEARCH_SPEED_KN, critical)
+        upper_kn = _search_upper_kn(case.site.depth_m)
     n_top = int(math.floor(upper_kn / SPEED_STEP_KN + 1e-9))
-    if _passes(case, n_top * SPEED_STEP_KN * KNOT_M_S):
+    if passes(case, n_top * SPEED_STEP_KN * KNOT_M_S):
         return round(n_top * SPEED_STEP_KN, 1)
-    if not _passes(case, 0.0):
+    if not passes(case, 0.0):
         return None
     lo, hi = 0, n_top  # lo passes, hi fails
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if _passes(case, mid * SPEED_STEP_KN * KNOT_M_S):
+        if passes(case, mid * SPEED_STEP_KN * KNOT_M_S):
             lo = mid
         else:
             hi = mid
     return round(lo * SPEED_STEP_KN, 1)
 
 
-def max_draft(case: UkcCase) -> float | None:
+def max_draft(case: UkcCase, *, on_evaluation: Callable[[], None] | None = None
+              ) -> float | None:
     """Deepest mean sailing draft (the requested trim kept; 0.01-m grid) at which the check
     passes at the requested speed, m (``None`` if even a draft of 0.3 T fails).
 
     The net UKC falls as the draft grows, so the grid is bisected.  With waves, the trial
     drafts take the wave response of the ship at her requested drafts (the RAOs change
     little over the search and are not rebuilt at each step); the answer is then checked in
-    full at its own draft and lowered by 0.01 m until it passes.
+    full at its own draft and lowered by 0.01 m until it passes.  ``on_evaluation`` as
+    :func:`max_speed`.
     """
+    checked = _counted(on_evaluation, _passes)
     aft, fwd = case.ship.drafts()
     trim = fwd - aft
     mean = 0.5 * (aft + fwd)
@@ -782,7 +805,7 @@ def max_draft(case: UkcCase) -> float | None:
         return (m - 0.5 * trim, m + 0.5 * trim)
 
     def passes(m: float) -> bool:
-        return _passes(case, case.ship.speed_m_s, drafts(m), nominal_motions=True)
+        return checked(case, case.ship.speed_m_s, drafts(m), nominal_motions=True)
 
     lo = max(0.3 * mean, 0.5 * abs(trim) + DRAFT_STEP_M)
     if not passes(lo):
@@ -802,7 +825,7 @@ def max_draft(case: UkcCase) -> float | None:
         for _ in range(MAX_DRAFT_VERIFY_STEPS):
             if lo_n < floor_n:
                 return None
-            if _passes(case, case.ship.speed_m_s, drafts(lo_n * DRAFT_STEP_M)):
+            if checked(case, case.ship.speed_m_s, drafts(lo_n * DRAFT_STEP_M)):
                 break
             lo_n -= 1
         else:
@@ -814,20 +837,50 @@ MAX_DRAFT_VERIFY_STEPS = 50
 """Steps of 0.01 m by which :func:`max_draft` lowers an answer that fails in full."""
 
 
-def speed_table(case: UkcCase, step_kn: float = 1.0) -> list[tuple[float, float | None, str]]:
-    """``(speed_kn, least net UKC m or None, verdict)`` from 3 kn to the requested speed."""
+def _table_speeds_kn(case: UkcCase, step_kn: float) -> list[float]:
     top = case.ship.speed_m_s / KNOT_M_S
     speeds = list(np.arange(SPEED_TABLE_FROM_KN, top, step_kn)) if top > SPEED_TABLE_FROM_KN \
         else []
     speeds.append(top)
+    return speeds
+
+
+def speed_table(case: UkcCase, step_kn: float = 1.0, *,
+                on_evaluation: Callable[[], None] | None = None
+                ) -> list[tuple[float, float | None, str]]:
+    """``(speed_kn, least net UKC m or None, verdict)`` from 3 kn to the requested speed;
+    ``on_evaluation`` as :func:`max_speed`."""
     rows = []
-    for kn in speeds:
+    for kn in _table_speeds_kn(case, step_kn):
+        if on_evaluation is not None:
+            on_evaluation()
         try:
             r = check_ukc(case, float(kn) * KNOT_M_S)
             rows.append((round(float(kn), 2), r.least_net_ukc_m, r.verdict))
         except PhysicsError as exc:
             rows.append((round(float(kn), 2), None, f"refused: {exc.reason}"))
     return rows
+
+
+def search_evaluations(depth_m: float, speed_m_s: float, waves: bool, *, speed: bool = True,
+                       draft: bool = True, table: bool = True, step_kn: float = 1.0) -> int:
+    """An estimate of the checks one point check and its :func:`max_speed`,
+    :func:`max_draft` and :func:`speed_table` (those asked for) make, from the water depth
+    (m), the requested speed (m/s) and whether there are waves, without building the case:
+    the bisections' ``2 + ceil(log2 n)`` on their grids, the draft search's verification with
+    waves counted as two checks (usually one to a few; at most
+    :data:`MAX_DRAFT_VERIFY_STEPS`), one per row of the table."""
+    count = 1
+    if speed:
+        n_top = max(int(_search_upper_kn(depth_m) / SPEED_STEP_KN), 1)
+        count += 2 + math.ceil(math.log2(n_top + 1))
+    if draft:
+        n = max(int(depth_m / DRAFT_STEP_M), 1)
+        count += 2 + math.ceil(math.log2(n + 1)) + (2 if waves else 0)
+    if table:
+        top = speed_m_s / KNOT_M_S
+        count += 1 + max(math.ceil((top - SPEED_TABLE_FROM_KN) / step_kn), 0)
+    return count
 
 
 def with_speed(case: UkcCase, speed_m_s: float) -> UkcCase:

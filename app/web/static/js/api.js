@@ -95,3 +95,21 @@ export async function download(path, query, fallbackName) {
   link.remove();
   setTimeout(() => URL.revokeObjectURL(href), 10000);
 }
+
+const JOB_POLL_MS = 1000;
+
+/**
+ * POST a check or transit (`path`: "v1/ukc-checks" or "v1/transits") and resolve with its
+ * answer: at once, or -- when the service queued it as a job (202, no `verdict`) -- by
+ * polling `path/{id}` until the job is done, calling `onProgress(fraction, message)` on the
+ * way.  A job that failed or was cancelled rejects with the service's 409 (an ApiError).
+ */
+export async function answerOf(path, body, onProgress = () => {}) {
+  let answer = await api(path, { method: "POST", body });
+  while (answer.verdict === undefined && answer.id) {
+    onProgress(answer.progress ?? 0, answer.message ?? "queued");
+    await new Promise((resolve) => setTimeout(resolve, JOB_POLL_MS));
+    answer = await api(`${path}/${encodeURIComponent(answer.id)}`);
+  }
+  return answer;
+}

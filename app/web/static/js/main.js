@@ -2,7 +2,9 @@
 // check (the first screen), the transit's tidal window, the encounter form and its drawn
 // answer, the stored encounters and batches, the jobs.
 
-import { api, ApiError, forgetKey, onUnauthorized, storedKey, storeKey } from "./api.js";
+import {
+  answerOf, api, ApiError, forgetKey, onUnauthorized, storedKey, storeKey,
+} from "./api.js";
 import { drawCharts } from "./charts.js";
 import { SHIP_LABELS } from "./dom.js";
 import {
@@ -188,7 +190,11 @@ async function runUkc(event) {
   button.textContent = "Checking…";
   $("ukc-results").setAttribute("aria-busy", "true");
   try {
-    const answer = await api("v1/ukc-checks", { method: "POST", body });
+    const answer = await answerOf("v1/ukc-checks", body, (fraction) => {
+      if (run === state.ukcRun) {
+        button.textContent = `Checking (a job: ${Math.round(100 * fraction)} %)…`;
+      }
+    });
     if (run !== state.ukcRun) return;
     $("ukc-result").classList.remove("stale");
     $("ukc-stale-note").hidden = true;

@@ -4,7 +4,7 @@
 // departure) and the UKC along the route for the window's best departure, drawn here (uPlot)
 // and by the service (GET /v1/transits/{id}/plot.png, fetched with the key).
 
-import { api, ApiError } from "./api.js";
+import { answerOf, api, ApiError } from "./api.js";
 import { clear, el, fixed } from "./dom.js";
 import { clearErrors, number } from "./form.js";
 
@@ -501,7 +501,11 @@ export async function runTransit(event, refused) {
   button.textContent = "Computing the window…";
   $("tr-results").setAttribute("aria-busy", "true");
   try {
-    const answer = await api("v1/transits", { method: "POST", body });
+    const answer = await answerOf("v1/transits", body, (fraction) => {
+      if (run === runs) {
+        button.textContent = `Computing the window (a job: ${Math.round(100 * fraction)} %)…`;
+      }
+    });
     if (run !== runs) return;
     $("tr-result").classList.remove("stale");
     $("tr-stale-note").hidden = true;
