@@ -40,6 +40,7 @@ from app.core.logging import configure_logging, get_logger, mark_logged
 from app.db.engine import dispose_engines
 from app.db.migrate import upgrade_database
 from app.main import create_app
+from app.models import DEFAULT_TENANT
 from tests.faults import Serve, free_port, service_environment
 
 REDIS_URL = os.environ.get("UKC_TEST_REDIS_URL", "")
@@ -164,12 +165,14 @@ def test_access_log_is_json_with_request_id_and_without_the_key_or_body(build, c
     squat = by_id["req-squat-1"]
     assert (squat["method"], squat["path"], squat["status"]) == ("POST", "/v1/squat", 200)
     assert squat["key"] == sha_name(secret)
+    assert squat["tenant"] == DEFAULT_TENANT  # a key of the environment: the default tenant
     assert squat["level"] == "info"
     assert 0.0 < squat["duration_ms"] < 60_000.0
     assert "timestamp" in squat
     stored = by_id["req-get-2"]
     assert (stored["path"], stored["status"]) == ("/v1/encounters/{encounter_id}", 404)
     assert by_id["req-open-3"]["key"] == "anonymous"
+    assert by_id["req-open-3"]["tenant"] is None
     assert len(lines) == 3  # one access line per request
 
 

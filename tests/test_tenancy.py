@@ -134,6 +134,9 @@ def test_each_tenant_lists_and_reads_only_its_own_and_an_admin_everything(api):
 def test_a_job_is_cancelled_only_by_its_tenant_or_an_admin(api):
     acme = api.post("/v1/batches", headers=key("ca"), json={"cases": [encounter(70.0)]}).json()
     bravo = api.post("/v1/batches", headers=key("cb"), json={"cases": [encounter(71.0)]}).json()
+    assert (acme["tenant"], bravo["tenant"]) == ("acme", "bravo")
+    listed = api.get("/v1/jobs", headers=key("adm")).json()["items"]
+    assert {j["id"]: j["tenant"] for j in listed} == {acme["id"]: "acme", bravo["id"]: "bravo"}
     stolen = api.delete(f"/v1/jobs/{acme['id']}", headers=key("cb"))
     assert stolen.status_code == 404 and stolen.json()["detail"][0]["field"] == "job_id"
     assert api.delete(f"/v1/jobs/{acme['id']}", headers=key("ra")).status_code == 403

@@ -248,13 +248,15 @@ class RequestContextMiddleware:
             self.metrics.in_progress.dec()
             status = status if status is not None else 500
             template = self.templates(scope)
-            key_name = self._key_name(identity, request_state.get("principal"))
+            principal = request_state.get("principal")
+            key_name = self._key_name(identity, principal)
             self.metrics.observe_request(method, template or UNMATCHED_PATH, status,
                                          duration_s)
             (access_log.error if status >= 500 else access_log.info)(
                 "request", method=method,
                 path=template or route_path(scope)[:LOGGED_RAW_PATH_CHARS],
-                status=status, duration_ms=round(duration_s * 1000.0, 3), key=key_name)
+                status=status, duration_ms=round(duration_s * 1000.0, 3), key=key_name,
+                tenant=getattr(principal, "tenant", None))
             unbind_request_metrics(metrics_token)
             structlog.contextvars.reset_contextvars(**log_tokens)
 

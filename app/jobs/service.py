@@ -51,7 +51,7 @@ def job_out(job: Job) -> dict:
             "max_attempts": job.max_attempts, "result_ref": job.result_ref,
             "created_at": stamp(job.created_at), "started_at": stamp(job.started_at),
             "finished_at": stamp(job.finished_at), "heartbeat_at": stamp(job.heartbeat_at),
-            "cancel_requested": job.cancel_requested}
+            "cancel_requested": job.cancel_requested, "tenant": job.tenant}
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ class JobStateOut(ResponseModel):
     finished_at: str | None
     heartbeat_at: str | None
     cancel_requested: bool
+    tenant: str = Field(description="The tenant that submitted it (owns what it stores).")
 
 
 class StoredAnswerJobOut(JobStateOut):
