@@ -5,6 +5,8 @@ Times warm calls (min and median of the repeats; the machines are shared and noi
 - the same without waves;
 - the safe-speed search (bisection on a 0.1-kn grid) and the sailing-draft search;
 - a 24-h tidal window at 10-min steps over a 41-point (40-leg) route with a harmonic tide;
+- one calm check with a passing ship (the same hull, head-on at 120 m) in a dredged channel
+  (300 m trench, 9 m outside), the costliest squat a check has;
 beside a reference measured in the same run: one warm slender-body steady squat of the same
 hull (the check's innermost solve), so each figure is also printed as a multiple of it.
 Targets of issue 15: point check with waves <= 5 ms, max_speed <= 50 ms, the window <= 500 ms.
@@ -21,10 +23,11 @@ from timing import timings
 from solver.constants import KNOT_M_S
 from solver.hull import library_hull
 from solver.seakeeping import SeaState, WaveComponent
-from solver.squat import Water, steady_squat
+from solver.squat import DredgedChannel, Water, steady_squat
 from solver.ukc import (
     HeelInput,
     Methods,
+    PassingInput,
     Policy,
     Site,
     UkcCase,
@@ -49,6 +52,9 @@ def main(repeats: int = 30) -> None:
                     waves=sea, heel=HeelInput(turn_radius_m=1500.0),
                     allowances_m=(("survey", 0.2), ("siltation", 0.1)))
     calm = UkcCase(ship=ship, site=Site(depth_m=15.5), policy=policy)
+    passing = replace(calm, site=Site(depth_m=15.5, channel=DredgedChannel(300.0, 9.0)),
+                      passing=PassingInput(hull=hull, speed_m_s=9 * KNOT_M_S,
+                                           separation_m=120.0))
     closed = replace(waves, methods=Methods(motions="closed_form"))
     depths = iter(np.linspace(15.0, 25.0, 10_000))
 
@@ -76,6 +82,8 @@ def main(repeats: int = 30) -> None:
         ("max_draft_m (calm)", timings(lambda: max_draft(calm), max(repeats // 3, 3))),
         ("24 h window, 10 min steps, 40 legs", timings(
             lambda: tidal_window(transit, T0, T0 + 86400.0, 600.0), max(repeats // 6, 3))),
+        ("point check, passing ship, dredged channel", timings(
+            lambda: check_ukc(passing), max(repeats // 6, 3))),
     ]
     reference = rows[0][1][1]
     print(f"{'case':<42}{'min ms':>10}{'median ms':>11}{'x squat':>9}")

@@ -248,10 +248,10 @@ WAVES_WORK = 9.0
 motions, Series 60-like hull: about 1.8 ms against 0.2 ms)."""
 SECTION_TABLE_WORK = 60.0
 """Building a hull's section table in one depth for the motions (about 12 ms), once."""
-CHANNEL_WORK = {"open": 1.0, "canal": 3.0, "dredged": 65.0}
+CHANNEL_WORK = {"open": 1.0, "canal": 3.0, "dredged": 20.0}
 """One check's squat in each kind of water, in calm open-water checks (the dredged
 channel's trench correction is a long FFT per source)."""
-PASSING_WORK = {"open": 46.0, "canal": 135.0, "dredged": 550.0}
+PASSING_WORK = {"open": 46.0, "canal": 135.0, "dredged": 250.0}
 """One check with a passing ship (the encounter's squat history) in each kind of water."""
 
 

@@ -157,14 +157,16 @@ def dredged_correction(dist, beta: float, depth: float, outer_depth: float,
     n_fft = 1 << int(np.ceil(np.log2(period / spacing)))
     grid = dist.x[0] + spacing * np.arange(n_fft)
     padded = np.interp(grid, dist.x, dist.area, left=0.0, right=0.0)
-    k = 2.0 * np.pi * np.fft.fftfreq(n_fft, d=spacing)
+    k = 2.0 * np.pi * np.fft.rfftfreq(n_fft, d=spacing)  # k >= 0: the field is real
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         q = dredged_transfer(k, beta, depth, outer_depth, outer_froude, width, y_eval, y_source)
     decay = np.exp(-beta * np.abs(k) * abs(y_eval - y_source))
     multiplier = np.pi * np.abs(k) * decay * (q - 1.0)
     multiplier[0] = 0.0  # |k| (Q - 1) -> 0 as k -> 0
     multiplier = np.nan_to_num(multiplier)
-    correction = np.fft.ifft(multiplier * np.fft.fft(padded)).real
-    period_length = spacing * n_fft
-    wrapped = dist.x[0] + np.mod(x_eval - dist.x[0], period_length)
-    return np.interp(wrapped, grid, correction, period=period_length)
+    correction = np.fft.irfft(multiplier * np.fft.rfft(padded), n_fft)
+    # linear interpolation on the periodic uniform grid, by index (no search, no sort)
+    position = np.mod((x_eval - dist.x[0]) / spacing, n_fft)
+    i0 = np.minimum(position.astype(np.int64), n_fft - 1)
+    t = position - i0
+    return (1.0 - t) * correction[i0] + t * correction[(i0 + 1) % n_fft]
