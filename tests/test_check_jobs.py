@@ -15,7 +15,7 @@ import urllib.request
 import pytest
 
 from app.schemas.ukc import UKC_CHECK_EXAMPLE, UKC_CHECK_EXAMPLE_DETAILED, UkcCheckRequest
-from app.services.ukc import build_case, compute_check, estimated_work
+from app.services.ukc import SECTION_TABLE_WORK, build_case, compute_check, estimated_work
 from solver.ukc import max_draft, max_speed, search_evaluations, speed_table
 from tests.conftest import make_client
 from tests.faults import Serve, service_environment
@@ -62,8 +62,10 @@ def test_the_estimate_sends_a_passing_ship_in_a_trench_to_a_job_and_a_plain_chec
     alone = {**copy.deepcopy(PASSING), "outputs": {"max_speed": False, "max_draft": False,
                                                    "speed_table": False}}
     one = estimated_work(UkcCheckRequest.model_validate_json(json.dumps(alone)))
-    assert one < default and one == pytest.approx(passing / search_evaluations(
-        15.0, 8.0 * 1852 / 3600, True), rel=0.2)  # the searches are what makes it large
+    evaluations = search_evaluations(15.0, 8.0 * 1852 / 3600, True)
+    assert one < default  # the searches are what makes it large:
+    assert passing - SECTION_TABLE_WORK == pytest.approx(
+        (one - SECTION_TABLE_WORK) * evaluations, rel=1e-12)
 
 
 def make_settings_default(name: str) -> float:
