@@ -21,7 +21,7 @@ import numpy as np
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
 from solver.strip.finite_depth import MAX_NU_H, SectionTable, section_table
-from solver.strip.stf import StripHull, strip_raos_at
+from solver.strip.stf import StripHull, strip_raos_at, strip_roll_at
 
 SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28; "
           "sections as rectangles by eigenfunction matching, Mei & Black 1969); roll "
@@ -149,27 +149,39 @@ class StripTheoryRaos:
         if shared:
             grid = np.geomspace(column[0, 0], column[-1, 0], COARSE_FREQUENCIES)
             coarse_w, coarse_b = np.meshgrid(grid, beta[0], indexing="ij")
-            heave_c, pitch_c = self._heave_pitch(coarse_w.ravel(), coarse_b.ravel())
-            heave_c = heave_c.reshape(coarse_w.shape)
-            pitch_c = pitch_c.reshape(coarse_w.shape)
+            coarse = self._motions(coarse_w.ravel(), coarse_b.ravel())
             j1 = np.clip(np.searchsorted(grid, column[:, 0]), 1, grid.size - 1)
             j0 = j1 - 1
             t = ((column[:, 0] - grid[j0]) / (grid[j1] - grid[j0]))[:, None]
-            heave = (1.0 - t) * heave_c[j0] + t * heave_c[j1]
-            pitch = (1.0 - t) * pitch_c[j0] + t * pitch_c[j1]
+            heave, pitch, roll = (None if c is None else (1.0 - t) * c.reshape(
+                coarse_w.shape)[j0] + t * c.reshape(coarse_w.shape)[j1] for c in coarse)
         else:
-            heave, pitch = self._heave_pitch(w.ravel(), beta.ravel())
-            heave, pitch = heave.reshape(w.shape), pitch.reshape(w.shape)
-        roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self._depth,
-                                self.gravity).roll
+            heave, pitch, roll = (None if c is None else c.reshape(w.shape)
+                                  for c in self._motions(w.ravel(), beta.ravel()))
+        if roll is None:
+            roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self._depth,
+                                    self.gravity).roll
         return Raos(omega=w, beta=beta, omega_e=np.asarray(omega_e, dtype=float),
                     heave=heave, pitch=pitch, roll=roll, x_ref_m=self.ship.x_ref_m)
 
-    def _heave_pitch(self, omega, beta):
-        return strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
-                             rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
-                             vcg_m=self.vcg_m, radius_of_gyration_m=self.ship.pitch_radius,
-                             depth_m=self._depth)
+    def _motions(self, omega, beta):
+        """Heave, pitch and the strip roll (None for a table without the sway-roll
+        radiation) at pairs ``(omega, beta)``."""
+        heave, pitch = strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                                     rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
+                                     vcg_m=self.vcg_m,
+                                     radius_of_gyration_m=self.ship.pitch_radius,
+                                     depth_m=self._depth)
+        if not self.table.has_lateral:
+            return heave, pitch, None
+        ship = self.ship
+        roll = strip_roll_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                             gm_m=ship.gm_m,
+                             roll_natural_frequency=math.sqrt(self.gravity * ship.gm_m)
+                             / ship.roll_radius,
+                             damping_fraction=ship.roll_damping_fraction, rho=self.rho,
+                             g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)["roll"]
+        return heave, pitch, roll
 
     @property
     def _depth(self) -> float:

@@ -97,11 +97,59 @@ def _gap_coupling(kappa, lam, gap):
     return np.where(degenerate, limit, value)
 
 
+def _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes):
+    """Checked inputs of the rectangle solvers: ``a, d, h, omega, N``."""
+    a = finite_vector(half_beam_m, "half_beam_m")
+    d = finite_vector(draft_m, "draft_m", size=a.size)
+    h = positive(depth_m, "depth_m")
+    w = finite_vector(omegas, "omegas")
+    if np.any(a <= 0.0) or np.any(d <= 0.0):
+        raise InputError("half_beam_m", "rectangles need a positive half-beam and draft")
+    if np.any(d >= h):
+        raise InputError("draft_m", f"a section reaches the bottom (draft >= depth {h:g} m)")
+    if w.size == 0 or np.any(w <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    N = int(n_modes)
+    if N < 1:
+        raise InputError("n_modes", "must be at least 1")
+    if float(w.max()) ** 2 / gravity * h > MAX_NU_H:
+        raise InputError("omegas", f"omega^2 h / g above {MAX_NU_H:g}: the water is deep for "
+                         "these waves (use the deep-water sections)")
+    return a, d, h, w, N
+
+
+def _modes(a, d, h, w, gravity, N):
+    """The modes of both regions and their couplings, shared by heave and sway-roll.
+
+    Returns ``gap`` (s,), ``k0`` (n,), ``kappa`` (n, N+1) (``kappa_0 = -i k_0``), ``n_idx``
+    (N+1,), ``lam`` (s, N+1), the coupling ``I_mn`` (s, n, m, n') of :func:`_gap_coupling`,
+    the norms ``N_m = int_0^h cos^2(kappa_m u) du`` (n, m) and ``eps_n`` (1 for ``n = 0``,
+    else 1/2).
+    """
+    gap = h - d
+    nu = w * w / gravity
+    k0 = wavenumber(w, h, gravity)
+    kappa = np.empty((w.size, N + 1), dtype=complex)
+    kappa[:, 0] = -1j * k0
+    kappa[:, 1:] = evanescent_wavenumbers(nu, h, N)
+    n_idx = np.arange(N + 1)
+    lam = n_idx[None, :] * math.pi / gap[:, None]
+    coupling = _gap_coupling(kappa, lam, gap)
+    norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))
+    eps = np.where(n_idx == 0, 1.0, 0.5)
+    return gap, k0, kappa, n_idx, lam, coupling, norm, eps
+
+
 def _ratio_cosh(lam, y, a):
     """``cosh(lam y) / cosh(lam a)`` for ``|y| <= a`` without overflow."""
     ay = np.abs(y)
     return np.exp(lam * (ay - a)) * (1.0 + np.exp(-2.0 * lam * ay)) / (
         1.0 + np.exp(-2.0 * lam * a))
+
+
+def _ratio_sinh(lam, y, a):
+    """``sinh(lam y) / sinh(lam a)`` for ``0 <= y <= a``, ``lam > 0``, without overflow."""
+    return np.exp(lam * (y - a)) * (-np.expm1(-2.0 * lam * y)) / (-np.expm1(-2.0 * lam * a))
 
 
 def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
@@ -132,36 +180,10 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
         points ``u = z + h`` on the wall and the potential there; ``bottom_weights`` (q,),
         ``wall_weights`` (s, r): the Gauss weights (m) over ``0..a`` and ``g..h``.
     """
-    a = finite_vector(half_beam_m, "half_beam_m")
-    d = finite_vector(draft_m, "draft_m", size=a.size)
-    h = positive(depth_m, "depth_m")
-    w = finite_vector(omegas, "omegas")
-    if np.any(a <= 0.0) or np.any(d <= 0.0):
-        raise InputError("half_beam_m", "rectangles need a positive half-beam and draft")
-    if np.any(d >= h):
-        raise InputError("draft_m", f"a section reaches the bottom (draft >= depth {h:g} m)")
-    if w.size == 0 or np.any(w <= 0.0):
-        raise InputError("omegas", "must be positive frequencies")
-    N = int(n_modes)
-    if N < 1:
-        raise InputError("n_modes", "must be at least 1")
-    if float(w.max()) ** 2 / gravity * h > MAX_NU_H:
-        raise InputError("omegas", f"omega^2 h / g above {MAX_NU_H:g}: the water is deep for "
-                         "these waves (use the deep-water sections)")
+    a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
     s_count = a.size
-    gap = h - d                                                   # (s,)
-    nu = w * w / gravity                                          # (n,)
-    k0 = wavenumber(w, h, gravity)                                # (n,)
-    kappa = np.empty((w.size, N + 1), dtype=complex)
-    kappa[:, 0] = -1j * k0
-    kappa[:, 1:] = evanescent_wavenumbers(nu, h, N)
-    n_idx = np.arange(N + 1)
-    lam = n_idx[None, :] * math.pi / gap[:, None]                 # (s, N+1)
-
-    coupling = _gap_coupling(kappa, lam, gap)                     # I_mn, (s, n, m, n')
-    norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))     # (n, m)
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = _modes(a, d, h, w, gravity, N)
     gap_integral = np.sin(kappa[None] * gap[:, None, None]) / kappa[None]   # (s, n, m)
-    eps = np.where(n_idx == 0, 1.0, 0.5)
     A_ = a[:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
         particular = np.where(n_idx[None, :] == 0,
@@ -208,6 +230,108 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
                 wall_weights=0.5 * ww[None, :] * d[:, None])
 
 
+def rectangle_sway_roll(half_beam_m, draft_m, depth_m: float, omegas, *,
+                        gravity: float = GRAVITY_M_S2, n_modes: int = DEFAULT_MODES) -> dict:
+    """Sway and roll radiation of rectangles in finite depth by matched eigenfunctions.
+
+    The antisymmetric problems of the module notes: unit sway velocity (``phi_y = 1`` on the
+    walls, ``phi_z = 0`` on the bottom) and unit roll velocity about the centre of the
+    waterline ``(0, 0)``, port up (``phi_y = -z`` on the walls, ``phi_z = y`` on the
+    bottom).  The potential is odd in ``y``; outside the modes of heave with ``sign(y)``,
+    under the section (``0 < u < g``)::
+
+        phi_2 = phi_p + C_0 y/a + sum_{n>=1} C_n sinh(lambda_n y)/sinh(lambda_n a)
+                cos(lambda_n u),    phi_p = 0 (sway),  y u^2/(2 g) - y^3/(6 g) (roll).
+
+    Continuity of potential (on ``cos(lambda_n u)``) and of the horizontal velocity (on
+    ``cos(kappa_m u)``, with the wall's velocity on ``g < u < h``) at ``y = a``, every
+    integral in closed form.  With the normals ``N`` out of the body and ``N_4 = y N_z -
+    z N_y``::
+
+        P_jk = -oint phi_k N_j ds,   a_jk = rho Re P_jk,   b_jk = rho omega Im P_jk,
+
+    (``j, k`` = sway 2, roll 4) and, from the radiated waves alone, ``b_jk = 2 rho omega
+    k_0 N_0 Re(A_0^(j) conj A_0^(k))``, ``N_0 = int_0^h cosh^2 k_0 u du``.
+
+    Parameters
+    ----------
+    half_beam_m, draft_m, depth_m, omegas, gravity, n_modes
+        As :func:`rectangle_heave` (m, m, m, rad/s, m/s^2).
+
+    Returns
+    -------
+    dict
+        ``force`` (s, n, 2, 2) complex: ``P_jk``, rows ``j`` and columns ``k`` (sway,
+        roll), m^2, m^3, m^4; ``energy`` (s, n, 2, 2): the radiated-wave ``b_jk / rho``;
+        ``bottom_y`` (q,), ``bottom_phi`` (s, n, q, 2), ``wall_u`` (s, r), ``wall_phi`` (s,
+        n, r, 2), ``bottom_weights``, ``wall_weights``: the potentials of both modes on the
+        port half of the contour, as :func:`rectangle_heave`.
+    """
+    a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
+    s_count = a.size
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = _modes(a, d, h, w, gravity, N)
+    A_ = a[:, None]
+    G_ = gap[:, None, None]
+    K = kappa[None]                                               # (1, n, m)
+    sin_g, cos_g = np.sin(K * G_), np.cos(K * G_)
+    sin_h, cos_h = np.sin(kappa * h)[None], np.cos(kappa * h)[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        safe_lam = np.where(lam == 0.0, 1.0, lam)
+        slope = np.where(n_idx[None, :] == 0, 1.0 / A_, lam / np.tanh(lam * A_))
+        roll_potential = np.where(n_idx[None, :] == 0, A_ * (gap[:, None] ** 2 - A_ ** 2) / 6.0,
+                                  A_ * (-1.0) ** n_idx[None, :] / safe_lam ** 2)
+    wall0 = (sin_h - sin_g) / K                                   # int_g^h cos(kappa u) du
+    wall1 = (d[:, None, None] * sin_g - (cos_g - cos_h) / K) / K  # int_g^h (u - h) cos du
+    u2 = (G_ ** 2 * sin_g / K + 2.0 * G_ * cos_g / K ** 2 - 2.0 * sin_g / K ** 3)
+    roll_velocity = (u2 - a[:, None, None] ** 2 * sin_g / K) / (2.0 * G_) - wall1
+
+    size = 2 * (N + 1)
+    system = np.zeros((s_count, w.size, size, size), dtype=complex)
+    rhs = np.zeros((s_count, w.size, size, 2), dtype=complex)
+    # potential continuity, rows n: sum_m A_m I_mn - eps_n g C_n = int_0^g phi_p cos
+    system[:, :, :N + 1, :N + 1] = np.swapaxes(coupling, -1, -2)
+    system[:, :, :N + 1, N + 1:] = -(eps[None, :] * gap[:, None])[:, None, :, None] * np.eye(
+        N + 1)[None, None]
+    rhs[:, :, :N + 1, 1] = roll_potential[:, None, :]
+    # velocity, rows m: -kappa_m N_m A_m - sum_n C_n s_n I_mn = int (phi_p)_y cos + wall
+    system[:, :, N + 1:, :N + 1] = (-kappa * norm)[None, :, :, None] * np.eye(N + 1)[None, None]
+    system[:, :, N + 1:, N + 1:] = -coupling * slope[:, None, None, :]
+    rhs[:, :, N + 1:, 0] = wall0
+    rhs[:, :, N + 1:, 1] = roll_velocity
+    sol = np.linalg.solve(system, rhs)
+    A_m, C_n = sol[:, :, :N + 1], sol[:, :, N + 1:]              # (s, n, N+1, 2)
+
+    sign = (-1.0) ** n_idx
+    with np.errstate(divide="ignore", invalid="ignore"):
+        moment_mode = np.where(n_idx[None, :] == 0, A_ ** 2 / 3.0,
+                               sign * (A_ / (safe_lam * np.tanh(lam * A_)) - 1.0 / safe_lam ** 2))
+    bottom_moment = np.einsum("snjk,sj->snk", C_n, moment_mode)  # int_0^a y phi dy
+    bottom_moment[..., 1] += (a ** 3 * gap / 6.0 - a ** 5 / (30.0 * gap))[:, None]
+    force = np.empty((s_count, w.size, 2, 2), dtype=complex)
+    force[:, :, 0, :] = -2.0 * np.einsum("snmk,snm->snk", A_m, wall0)
+    force[:, :, 1, :] = 2.0 * (np.einsum("snmk,snm->snk", A_m, wall1) + bottom_moment)
+    norm0 = 0.5 * h * (1.0 + np.sinh(2.0 * k0 * h) / (2.0 * k0 * h))
+    far = A_m[:, :, 0, :]
+    energy = (2.0 * w * k0 * norm0)[None, :, None, None] * (
+        far[..., :, None] * far[..., None, :].conj()).real
+
+    t, wt = np.polynomial.legendre.leggauss(_BOTTOM_POINTS)
+    yb = 0.5 * (t + 1.0)
+    ratio = _ratio_sinh(lam[:, 1:, None], yb[None, None, :] * A_[:, :, None], A_[:, :, None])
+    bottom_phi = (yb[None, None, :, None] * C_n[:, :, None, 0, :]
+                  + np.einsum("snjk,sjq->snqk", C_n[:, :, 1:] * sign[1:, None], ratio))
+    y_abs = yb[None, :] * A_
+    bottom_phi[..., 1] += (y_abs * gap[:, None] / 2.0 - y_abs ** 3 / (6.0 * gap[:, None]))[
+        :, None, :]
+    tw, ww = np.polynomial.legendre.leggauss(_WALL_POINTS)
+    wall_u = gap[:, None] + 0.5 * (tw + 1.0)[None, :] * d[:, None]
+    wall_phi = np.einsum("snmk,snmr->snrk", A_m,
+                         np.cos(kappa[None, :, :, None] * wall_u[:, None, None, :]))
+    return dict(force=force, energy=energy, bottom_y=yb, bottom_phi=bottom_phi,
+                bottom_weights=0.5 * wt, wall_u=wall_u, wall_phi=wall_phi,
+                wall_weights=0.5 * ww[None, :] * d[:, None])
+
+
 @dataclass(frozen=True, eq=False)
 class SectionTable:
     """The heave radiation of a hull's sections in one depth, tabulated over frequency.
@@ -233,6 +357,14 @@ class SectionTable:
     wall_u, wall_weights : ndarray, shape (s, r)
     froude_krylov_nz_ds, froude_krylov_y, froude_krylov_z : ndarray, shape (s, p)
         ``n_z ds`` and the midpoints of the real contours' segments (one side), m.
+    froude_krylov_ny_ds : ndarray, shape (s, p), optional
+        ``n_y ds`` of the same segments, m (the lateral Froude-Krylov force).
+    lateral_force : ndarray of complex, shape (s, g, 2, 2), optional
+        ``P_jk`` of :func:`rectangle_sway_roll` (sway, roll about the waterline centre).
+    lateral_bottom_phi : ndarray of complex, shape (s, g, q, 2), optional
+    lateral_wall_phi : ndarray of complex, shape (s, g, r, 2), optional
+        The sway and roll potentials on the bottom and wall points; without these three
+        (a table of heave only) :meth:`lateral_coefficients` is not available.
     """
 
     depth_m: float
@@ -249,6 +381,15 @@ class SectionTable:
     froude_krylov_nz_ds: np.ndarray
     froude_krylov_y: np.ndarray
     froude_krylov_z: np.ndarray
+    froude_krylov_ny_ds: np.ndarray | None = None
+    lateral_force: np.ndarray | None = None
+    lateral_bottom_phi: np.ndarray | None = None
+    lateral_wall_phi: np.ndarray | None = None
+
+    @property
+    def has_lateral(self) -> bool:
+        """Whether the table carries the sway-roll radiation (:meth:`lateral_coefficients`)."""
+        return self.lateral_force is not None
 
     def _interpolate(self, omega):
         """Indices and weights of ``omega`` (any shape) in the table's frequency grid."""
@@ -283,8 +424,7 @@ class SectionTable:
         j0, j1, t = self._interpolate(w)
 
         def at(table):
-            tt = t.reshape((1, -1) + (1,) * (table.ndim - 2))
-            return (1.0 - tt) * table[:, j0] + tt * table[:, j1]
+            return _linear(table, j0, j1, t)
 
         force = at(self.force)
         added = rho * force.real
@@ -304,6 +444,70 @@ class SectionTable:
                          self.wall_weights)
         wall_term = -2.0 * s[None, :] * np.sin(k[None, :] * s[None, :] * a[:, None]) * wall
         return added, damping, froude, bottom_term + wall_term
+
+
+    def lateral_coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
+                             rho: float = SEAWATER_DENSITY_KG_M3):
+        """Sway-roll coefficients and excitation integrals at frequencies ``omega``.
+
+        The antisymmetric counterparts of :meth:`coefficients` (roll about the centre of the
+        waterline, port up; ``N_2 = n_y``, ``N_4 = y n_z - z n_y``, normals out of the
+        body).  With the incident wave of the module notes, the odd parts of the
+        Froude-Krylov and diffraction integrands::
+
+            froude_j      = 2 i int_port N_j cosh k(z+h)/cosh kh sin(k y s) ds
+            diffraction_j = 2 i int_port psi_j [n_z sinh k(z+h) sin(k y s)
+                                                + s n_y cosh k(z+h) cos(k y s)] / sinh kh ds
+
+        (Froude-Krylov on the real contour, diffraction on the rectangle).
+
+        Parameters
+        ----------
+        omega, wavenumber_rad_m, heading_sin, rho
+            As :meth:`coefficients` (rad/s, rad/m, -, kg/m^3).
+
+        Returns
+        -------
+        added, damping : ndarray, shape (s, n, 2, 2)
+            ``a_jk`` and ``b_jk`` (sway, roll): kg/m, kg, kg m (and per second).
+        froude, diffraction : ndarray of complex, shape (s, n, 2)
+            The integrals above, m and m^2 (sway); m^2 and m^3 (roll).
+        """
+        if not self.has_lateral:
+            raise InputError("table", "this section table has no sway-roll radiation")
+        w = np.asarray(omega, dtype=float)
+        k = np.asarray(wavenumber_rad_m, dtype=float)
+        s = np.asarray(heading_sin, dtype=float)
+        j0, j1, t = self._interpolate(w)
+        force = _linear(self.lateral_force, j0, j1, t)
+        added = rho * force.real
+        damping = rho * w[None, :, None, None] * force.imag
+        h = self.depth_m
+        ks = (k * s)[None, :, None]
+        decay = _cosh_ratio(k[None, :, None], self.froude_krylov_z[:, None, :] + h, h)
+        odd = decay * np.sin(ks * self.froude_krylov_y[:, None, :])           # (s, n, p)
+        roll_ds = (self.froude_krylov_y * self.froude_krylov_nz_ds
+                   - self.froude_krylov_z * self.froude_krylov_ny_ds)
+        froude = 2j * np.stack([np.einsum("sp,snp->sn", self.froude_krylov_ny_ds, odd),
+                                np.einsum("sp,snp->sn", roll_ds, odd)], axis=-1)
+        a, d = self.half_beam_m, self.draft_m
+        yq = self.bottom_y[None, None, :] * a[:, None, None]                  # (s, 1, q)
+        bottom = a[:, None, None] * np.einsum(
+            "snqk,snq,q->snk", _linear(self.lateral_bottom_phi, j0, j1, t),
+            np.sin(ks * yq), self.bottom_weights)
+        wall = np.einsum("snrk,snr,sr->snk", _linear(self.lateral_wall_phi, j0, j1, t),
+                         _sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h),
+                         self.wall_weights)
+        across = (s[None, :] * np.cos(k[None, :] * s[None, :] * a[:, None]))[..., None]
+        diffraction = 2j * (-bottom * _sinh_ratio(k[None, :], h - d[:, None], h)[..., None]
+                            + across * wall)
+        return added, damping, froude, diffraction
+
+
+def _linear(table, j0, j1, t):
+    """Linear interpolation of ``table`` (s, g, ...) between grid columns ``j0``, ``j1``."""
+    tt = t.reshape((1, -1) + (1,) * (table.ndim - 2))
+    return (1.0 - tt) * table[:, j0] + tt * table[:, j1]
 
 
 def _cosh_ratio(k, u, h):
@@ -374,13 +578,17 @@ def section_table(contour_y, contour_z, depth_m: float, omegas, *,
     a = 0.5 * area / d
     modes = default_modes(h, a) if n_modes is None else int(n_modes)
     rad = rectangle_heave(a, d, h, w, gravity=gravity, n_modes=modes)
+    lateral = rectangle_sway_roll(a, d, h, w, gravity=gravity, n_modes=modes)
     ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
     return SectionTable(depth_m=h, omega=w, half_beam_m=a, draft_m=d, force=rad["force"],
                         bottom_phi=rad["bottom_phi"], wall_phi=rad["wall_phi"],
                         bottom_y=rad["bottom_y"], bottom_weights=rad["bottom_weights"],
                         wall_u=rad["wall_u"], wall_weights=rad["wall_weights"],
                         froude_krylov_nz_ds=-(by - ay), froude_krylov_y=0.5 * (ay + by),
-                        froude_krylov_z=0.5 * (az + bz))
+                        froude_krylov_z=0.5 * (az + bz), froude_krylov_ny_ds=bz - az,
+                        lateral_force=lateral["force"],
+                        lateral_bottom_phi=lateral["bottom_phi"],
+                        lateral_wall_phi=lateral["wall_phi"])
 
 
 def finite_depth_section_coefficients(contour_y, contour_z, omegas, depth_m: float, *,

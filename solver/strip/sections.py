@@ -131,6 +131,31 @@ def _contours(contour_y, contour_z) -> tuple[np.ndarray, np.ndarray]:
     return y, z
 
 
+def _inputs(contour_y, contour_z, omegas, rho, g):
+    """Checked contours (:func:`_contours`), frequencies, density and gravity."""
+    y, z = _contours(contour_y, contour_z)
+    w = finite_vector(omegas, "omegas")
+    if w.size == 0 or np.any(w <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    return y, z, w, positive(rho, "rho"), positive(g, "g")
+
+
+def _segments(y, z):
+    """Ends, lengths, normals out of the body ``(t_z, -t_y)`` and midpoints of segments."""
+    ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
+    h = np.hypot(by - ay, bz - az)
+    return (ay, az, by, bz, h, (bz - az) / h, -(by - ay) / h, 0.5 * (ay + by),
+            0.5 * (az + bz))
+
+
+def _gauss_points(ay, az, by, bz, h):
+    """Gauss-Legendre points and weights on each segment, shape (s, n, q)."""
+    xg, wg = np.polynomial.legendre.leggauss(_GAUSS_POINTS)
+    tq = 0.5 * (xg + 1.0)
+    return (ay[:, :, None] + (by - ay)[:, :, None] * tq,
+            az[:, :, None] + (bz - az)[:, :, None] * tq, h[:, :, None] * 0.5 * wg)
+
+
 def _log_integrals(py, pz, ay, az, by, bz):
     """``int ln r ds`` over segment a-b and its gradient at p (broadcast arrays).
 
@@ -196,13 +221,8 @@ def section_coefficients(contour_y, contour_z, omegas, rho: float = 1025.0,
     -------
     SectionCoefficients
     """
-    y, z = _contours(contour_y, contour_z)
+    y, z, w, rho, g = _inputs(contour_y, contour_z, omegas, rho, g)
     single = np.ndim(contour_y) == 1
-    w = finite_vector(omegas, "omegas")
-    if w.size == 0 or np.any(w <= 0.0):
-        raise InputError("omegas", "must be positive frequencies")
-    rho = positive(rho, "rho")
-    g = positive(g, "g")
     kw = None
     if wavenumbers is not None:
         kw = finite_vector(wavenumbers, "wavenumbers", size=w.size)
@@ -211,80 +231,19 @@ def section_coefficients(contour_y, contour_z, omegas, rho: float = 1025.0,
     s_beta = float(wave_heading_sin)
 
     # segments (n_s, n) and midpoints; normal out of the body: (tz, -ty)
-    ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
-    h = np.hypot(by - ay, bz - az)
-    ny, nz = (bz - az) / h, -(by - ay) / h
-    my, mz = 0.5 * (ay + by), 0.5 * (az + bz)
+    ay, az, by, bz, h, ny, nz, my, mz = _segments(y, z)
     n_s, n = my.shape
     beam = 2.0 * y[:, -1]
     area = -np.sum((by - ay) * (az + bz), axis=1)   # both sides: 2 * int |z| dy (trapezoid)
 
-    # Rankine parts: field i (axis 1), source segment j (axis 2), for the segment, its mirror
-    # in y = 0, and the images of both in z = 0; G_R = ln r1 + ln r2 (see module notes).
-    P = (my[:, :, None], mz[:, :, None])
-    seg = [(ay, az, by, bz), (-by, bz, -ay, az), (ay, -az, by, -bz), (-by, -bz, -ay, -az)]
-    S_R = np.zeros((n_s, n, n))
-    S_image = np.zeros((n_s, n, n))   # int ln r2 ds alone (the images in z = 0)
-    Gy_R = np.zeros((n_s, n, n))
-    Gz_R = np.zeros((n_s, n, n))
-    idx = np.arange(n)
-    for number, (sy1, sz1, sy2, sz2) in enumerate(seg):
-        S, gy, gz = _log_integrals(*P, sy1[:, None, :], sz1[:, None, :], sy2[:, None, :],
-                                   sz2[:, None, :])
-        if number == 0:
-            # a segment's own midpoint: principal value, no normal derivative (the jump
-            # sigma/2 is added below); set explicitly, as roundoff in eta would give +-pi
-            gy[:, idx, idx] = 0.0
-            gz[:, idx, idx] = 0.0
-        S_R += S
-        if number >= 2:
-            S_image += S
-        Gy_R += gy
-        Gz_R += gz
-    dn_R = Gy_R * ny[:, :, None] + Gz_R * nz[:, :, None]
-
-    # Gauss points on the segments (port and mirror), shape (n_s, n, q)
-    xg, wg = np.polynomial.legendre.leggauss(_GAUSS_POINTS)
-    tq = 0.5 * (xg + 1.0)
-    qy = ay[:, :, None] + (by - ay)[:, :, None] * tq
-    qz = az[:, :, None] + (bz - az)[:, :, None] * tq
-    qw = h[:, :, None] * 0.5 * wg
+    qy, qz, qw = _gauss_points(ay, az, by, bz, h)
 
     added = np.empty((n_s, w.size))
     damping = np.empty((n_s, w.size))
     energy = np.empty((n_s, w.size))
     diffraction = None if kw is None else np.empty((n_s, w.size), dtype=complex)
     froude = None if kw is None else np.empty((n_s, w.size), dtype=complex)
-    eye = 0.5 * np.eye(n)
-    for k_i, omega in enumerate(w):
-        K = omega * omega / g
-        S_W = np.zeros((n_s, n, n), dtype=complex)
-        dn_W = np.zeros((n_s, n, n), dtype=complex)
-        for sign in (1.0, -1.0):   # the segment and its mirror image in y = 0
-            Y = my[:, :, None, None] - sign * qy[:, None, :, :]      # (n_s, i, j, q)
-            Z = mz[:, :, None, None] + qz[:, None, :, :]
-            aY = np.abs(Y)
-            s = np.sign(Y)
-            u = Z + 1j * aY
-            r2 = np.abs(u)
-            Ku = K * u
-            f = np.exp(Ku) * exp1(Ku)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                lr2 = np.log(np.where(r2 > 0.0, r2, 1.0))
-            remainder = np.where(r2 > 0.0, -2.0 * f.real - 2.0 * lr2,
-                                 2.0 * _EULER_GAMMA + 2.0 * math.log(K))
-            wave = -2j * math.pi * np.exp(Ku)
-            val = remainder + wave
-            d_y = 2.0 * s * K * f.imag + 2.0 * math.pi * K * s * np.exp(Ku)
-            # -2 K Re f = -2 K (Re f + ln r2) + 2 K ln r2: the log part exactly, below
-            d_z = -2.0 * K * (f.real + lr2) - 2j * math.pi * K * np.exp(Ku)
-            d_n = d_y * ny[:, :, None, None] + d_z * nz[:, :, None, None]
-            wq = qw[:, None, :, :]
-            S_W += np.sum(val * wq, axis=-1)
-            dn_W += np.sum(d_n * wq, axis=-1)
-        dn_W += 2.0 * K * S_image * nz[:, :, None]
-        S_tot = (S_R + S_W) / (2.0 * math.pi)
-        N_tot = eye + (dn_R + dn_W) / (2.0 * math.pi)
+    for k_i, (omega, K, S_tot, N_tot) in enumerate(_close_fit_operators(y, z, w, g, 1.0)):
         sigma = np.linalg.solve(N_tot, nz[:, :, None].astype(complex))[..., 0]
         phi = np.einsum("sij,sj->si", S_tot, sigma)
         integral = 2.0 * np.sum(phi * nz * h, axis=1)
@@ -310,6 +269,126 @@ def section_coefficients(contour_y, contour_z, omegas, rho: float = 1025.0,
         omega=w, added_mass=out(added), damping=out(damping), damping_energy=out(energy),
         irregular=out(irregular), diffraction=out(diffraction), froude_krylov=out(froude),
         beam_m=out(beam), area_m2=out(area))
+
+
+def section_sway_roll_coefficients(contour_y, contour_z, omegas, rho: float = 1025.0,
+                                   g: float = 9.80665) -> dict:
+    """Sway and roll added mass and damping of symmetric sections in deep water (Frank 1967).
+
+    Frank's close-fit method for the antisymmetric modes: sources on the contour and, of
+    opposite strength, on its mirror image; the body conditions ``d phi/dn = n_y`` (sway)
+    and ``d phi/dn = y n_z - z n_y`` (roll about the centre of the waterline, port up).
+    With ``N_2 = n_y``, ``N_4 = y n_z - z n_y``::
+
+        a_jk = -rho Re oint phi_k N_j ds,   b_jk = -rho omega Im oint phi_k N_j ds,
+
+    and from the far field ``phi_k ~ A_k sign(y) exp(K z + i K |y|)``, ``b_jk = rho omega
+    Re(A_j conj A_k)``.
+
+    Parameters
+    ----------
+    contour_y, contour_z : array_like, shape (n_points,) or (n_sections, n_points)
+        Port half contours, as :func:`section_coefficients`, m.
+    omegas : array_like, shape (n_omega,)
+        Frequencies of oscillation, rad/s (> 0).
+    rho, g : float
+        kg/m^3, m/s^2.
+
+    Returns
+    -------
+    dict
+        ``added_mass``, ``damping``, ``damping_energy``: shape (n_sections, n_omega, 2, 2)
+        (rows and columns sway, roll: kg/m, kg, kg m and per s), the first axis dropped for
+        one section.
+    """
+    y, z, w, rho, g = _inputs(contour_y, contour_z, omegas, rho, g)
+    single = np.ndim(contour_y) == 1
+    ay, az, by, bz, h, ny, nz, my, mz = _segments(y, z)
+    normals = np.stack([ny, my * nz - mz * ny], axis=-1)          # (s, i, 2)
+    qy, qz, qw = _gauss_points(ay, az, by, bz, h)
+    shape = (y.shape[0], w.size, 2, 2)
+    added, damping, energy = np.empty(shape), np.empty(shape), np.empty(shape)
+    for k_i, (omega, K, S_tot, N_tot) in enumerate(_close_fit_operators(y, z, w, g, -1.0)):
+        sigma = np.linalg.solve(N_tot, normals.astype(complex))                # (s, j, 2)
+        phi = np.einsum("sij,sjk->sik", S_tot, sigma)
+        integral = 2.0 * np.einsum("sij,sik,si->sjk", normals, phi, h)
+        added[:, k_i] = -rho * integral.real
+        damping[:, k_i] = -rho * omega * integral.imag
+        amplitude = 2.0 * np.einsum("sjk,sjq->sk", sigma, np.exp(K * qz) * np.sin(K * qy) * qw)
+        energy[:, k_i] = rho * omega * (amplitude[:, :, None] * amplitude[:, None, :].conj()).real
+    pick = (lambda a: a[0]) if single else (lambda a: a)
+    return dict(added_mass=pick(added), damping=pick(damping), damping_energy=pick(energy))
+
+
+def _close_fit_operators(y, z, w, g: float, parity: float):
+    """Frank's influence matrices of sections, one frequency at a time.
+
+    Sources of constant strength on the port half contour's segments and, with strength
+    ``parity`` times theirs (``+1`` symmetric modes: heave; ``-1`` antisymmetric: sway,
+    roll), on its mirror image in ``y = 0``.  Yields ``(omega, K, S, N)`` with ``S`` (s, i,
+    j) the potential at the midpoint ``i`` of unit strength on segment ``j`` (and its
+    mirror) and ``N`` (s, i, j) its normal derivative with the jump ``1/2``.
+    """
+    ay, az, by, bz, h, ny, nz, my, mz = _segments(y, z)
+    n_s, n = my.shape
+    # Rankine parts: field i (axis 1), source segment j (axis 2), for the segment, its mirror
+    # in y = 0, and the images of both in z = 0; G_R = ln r1 + ln r2 (see module notes).
+    P = (my[:, :, None], mz[:, :, None])
+    seg = [(ay, az, by, bz), (-by, bz, -ay, az), (ay, -az, by, -bz), (-by, -bz, -ay, -az)]
+    S_R = np.zeros((n_s, n, n))
+    S_image = np.zeros((n_s, n, n))   # int ln r2 ds alone (the images in z = 0)
+    Gy_R = np.zeros((n_s, n, n))
+    Gz_R = np.zeros((n_s, n, n))
+    idx = np.arange(n)
+    for number, (sy1, sz1, sy2, sz2) in enumerate(seg):
+        S, gy, gz = _log_integrals(*P, sy1[:, None, :], sz1[:, None, :], sy2[:, None, :],
+                                   sz2[:, None, :])
+        if number == 0:
+            # a segment's own midpoint: principal value, no normal derivative (the jump
+            # sigma/2 is added below); set explicitly, as roundoff in eta would give +-pi
+            gy[:, idx, idx] = 0.0
+            gz[:, idx, idx] = 0.0
+        weight = parity if number % 2 else 1.0     # the mirror and its image
+        S_R += weight * S
+        if number >= 2:
+            S_image += weight * S
+        Gy_R += weight * gy
+        Gz_R += weight * gz
+    dn_R = Gy_R * ny[:, :, None] + Gz_R * nz[:, :, None]
+
+    qy, qz, qw = _gauss_points(ay, az, by, bz, h)
+    eye = 0.5 * np.eye(n)
+    for omega in w:
+        K = omega * omega / g
+        S_W = np.zeros((n_s, n, n), dtype=complex)
+        dn_W = np.zeros((n_s, n, n), dtype=complex)
+        for sign in (1.0, -1.0):   # the segment and its mirror image in y = 0
+            weight = 1.0 if sign > 0.0 else parity
+            Y = my[:, :, None, None] - sign * qy[:, None, :, :]      # (n_s, i, j, q)
+            Z = mz[:, :, None, None] + qz[:, None, :, :]
+            aY = np.abs(Y)
+            s = np.sign(Y)
+            u = Z + 1j * aY
+            r2 = np.abs(u)
+            Ku = K * u
+            f = np.exp(Ku) * exp1(Ku)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                lr2 = np.log(np.where(r2 > 0.0, r2, 1.0))
+            remainder = np.where(r2 > 0.0, -2.0 * f.real - 2.0 * lr2,
+                                 2.0 * _EULER_GAMMA + 2.0 * math.log(K))
+            wave = -2j * math.pi * np.exp(Ku)
+            val = remainder + wave
+            d_y = 2.0 * s * K * f.imag + 2.0 * math.pi * K * s * np.exp(Ku)
+            # -2 K Re f = -2 K (Re f + ln r2) + 2 K ln r2: the log part exactly, below
+            d_z = -2.0 * K * (f.real + lr2) - 2j * math.pi * K * np.exp(Ku)
+            d_n = d_y * ny[:, :, None, None] + d_z * nz[:, :, None, None]
+            wq = weight * qw[:, None, :, :]
+            S_W += np.sum(val * wq, axis=-1)
+            dn_W += np.sum(d_n * wq, axis=-1)
+        dn_W += 2.0 * K * S_image * nz[:, :, None]
+        S_tot = (S_R + S_W) / (2.0 * math.pi)
+        N_tot = eye + (dn_R + dn_W) / (2.0 * math.pi)
+        yield omega, K, S_tot, N_tot
 
 
 def semicircle_contour(radius_m: float, n_segments: int) -> tuple[np.ndarray, np.ndarray]:

@@ -507,13 +507,7 @@ def strip_raos_at(hull: StripHull, table, speed_m_s: float, omega, beta, *,
     """:func:`strip_raos` at pairs ``(omega[i], beta[i])`` (flat arrays of one shape);
     ``depth_m`` the depth of the incident waves when deeper than the table's."""
     U = float(speed_m_s)
-    w = np.asarray(omega, dtype=float).ravel()
-    beta = np.broadcast_to(np.asarray(beta, dtype=float), np.shape(omega)).ravel()
-    depth = table.depth_m if depth_m is None else max(float(depth_m), table.depth_m)
-    k = wavenumber(w, depth, g)
-    we_signed = w - k * U * np.cos(beta)
-    backwards = we_signed < 0.0
-    we = np.maximum(np.abs(we_signed), table.omega[0])
+    w, beta, k, we, backwards = _encounter(table, U, omega, beta, depth_m, g)
     volume = hull.volume_m3
     mass = rho * volume if mass_kg is None else positive(mass_kg, "mass_kg")
     x_ref = hull.lcb_m if lcg_m is None else finite_number(lcg_m, "lcg_m")
@@ -529,3 +523,132 @@ def strip_raos_at(hull: StripHull, table, speed_m_s: float, omega, beta, *,
     out = _equations_of_motion(hull, w, k, we, beta, U, a, b, froude, diffraction,
                                rho=rho, g=g, mass=mass, x_ref=x_ref, zg=zg, gyr=gyr)
     return out["heave"], out["pitch"]
+
+
+def _encounter(table, U: float, omega, beta, depth_m, g: float):
+    """Flat ``omega, beta``, the wavenumber in the waves' depth, ``|omega_e|`` (at least the
+    table's lowest frequency) and where the wave is met backwards (``omega_e < 0``)."""
+    w = np.asarray(omega, dtype=float).ravel()
+    beta = np.broadcast_to(np.asarray(beta, dtype=float), np.shape(omega)).ravel()
+    depth = table.depth_m if depth_m is None else max(float(depth_m), table.depth_m)
+    k = wavenumber(w, depth, g)
+    we_signed = w - k * U * np.cos(beta)
+    return w, beta, k, np.maximum(np.abs(we_signed), table.omega[0]), we_signed < 0.0
+
+
+def roll_centre_of_gravity_m(hull: StripHull, gm_m: float) -> float:
+    """Height of the centre of gravity above the waterline that gives the metacentric height
+    ``GM`` on these strips: ``z_G = z_B + BM - GM``, ``BM = int B^3/12 dx / V``, m (with a
+    free-surface correction in ``GM``, the virtual centre of gravity)."""
+    bm = float(hull.weights_m @ hull.beam_m ** 3) / 12.0 / hull.volume_m3
+    return hull.zb_m + bm - float(gm_m)
+
+
+def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m: float,
+                  roll_natural_frequency: float | None = None,
+                  roll_inertia_kg_m2: float | None = None, damping_fraction: float = 0.0,
+                  rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
+                  lcg_m: float | None = None, depth_m: float | None = None) -> dict:
+    """Coupled sway and roll (yaw held) by STF strip theory with finite-depth sections.
+
+    Salvesen, Tuck & Faltinsen (1970), the lateral equations with the yaw equation dropped
+    (a ship holding its course): without transom terms the sway-roll coefficients carry no
+    forward-speed terms (STF's ``U/omega^2`` corrections there are transom terms), and the
+    excitation is that of heave with ``j = 2, 4``.  About the centre of gravity ``G = (x_G,
+    0, z_G)`` (``z_G`` of :func:`roll_centre_of_gravity_m`), with the sections' coefficients
+    about the waterline centre (:meth:`SectionTable.lateral_coefficients`) moved to ``G``::
+
+        A22 = int a22     A24 = A42 = int (a24 + z_G a22)
+        A44 = int (a44 + 2 z_G a24 + z_G^2 a22)              (B likewise)
+        F2  = int (f2 + h2) dx,   F4 = int (f4 + h4) dx + z_G F2,
+        f_j = -rho g e^{i k xi cos beta} froude_j,
+        h_j = -i omega_e rho (i omega e^{i k xi cos beta} diffraction_j),
+
+        [-omega_e^2 (M + A) - i omega_e B + C] (eta2, eta4) = F,
+        M = diag(m, I44),   C = diag(0, rho g V GM),
+
+    ``eta2`` the sway of ``G`` (to port), ``eta4`` the roll (port up).  Viscous roll damping
+    by the rule of :mod:`solver.seakeeping.closed_form`: ``B44`` raised to
+    ``damping_fraction`` of critical, ``2 sqrt((I44 + A44) C44)``, where the radiation
+    damping is less.  A wave met at a negative encounter frequency takes the conjugate
+    potentials, as :func:`strip_raos_at`.
+
+    Parameters
+    ----------
+    hull : StripHull
+    table : SectionTable
+        Of ``hull``'s contours in the water depth, with the lateral radiation.
+    speed_m_s : float
+        m/s (>= 0).
+    omega, beta : array_like
+        Wave frequencies (earth frame, rad/s) and directions (rad, ``pi/2`` from
+        starboard), flat arrays of one shape.
+    gm_m : float
+        Transverse metacentric height, m (> 0).
+    roll_natural_frequency : float, optional
+        The coupled sway-roll natural frequency ``omega_4 = sqrt(C44 / (I44 + A44 -
+        A24^2 / (m + A22)))``, rad/s: ``I44`` (of the mass about ``G``) is set to give it
+        with the strip added inertia at ``omega_4`` (floored at 0.2 of ``C44/omega_4^2``).
+    roll_inertia_kg_m2 : float, optional
+        ``I44`` of the mass about ``G`` instead, kg m^2.
+    damping_fraction : float
+        Least total roll damping as a fraction of critical.
+    rho, g, mass_kg, lcg_m
+        As :func:`strip_theory_motions` (``lcg_m`` the reference point ``x_G``).
+    depth_m : float, optional
+        Depth of the incident waves when deeper than the table's.
+
+    Returns
+    -------
+    dict
+        ``roll`` (rad/m, port up) and ``sway`` (m/m, of ``G``), complex, per unit wave
+        amplitude, phases to the crest at ``x_G``; ``inertia`` (kg m^2): the ``I44`` used.
+    """
+    if (roll_natural_frequency is None) == (roll_inertia_kg_m2 is None):
+        raise InputError("roll_natural_frequency", "give either the roll natural frequency "
+                         "or the roll inertia of the mass")
+    U = float(speed_m_s)
+    w, beta, k, we, backwards = _encounter(table, U, omega, beta, depth_m, g)
+    mass = rho * hull.volume_m3 if mass_kg is None else positive(mass_kg, "mass_kg")
+    x_ref = hull.lcb_m if lcg_m is None else finite_number(lcg_m, "lcg_m")
+    zg = roll_centre_of_gravity_m(hull, positive(gm_m, "gm_m"))
+    c44 = rho * g * hull.volume_m3 * float(gm_m)
+    wx = hull.weights_m
+    xi = hull.x_m - x_ref
+
+    def about_g(a):
+        """Sectional (s, n, 2, 2) about the waterline centre -> integrated about G (n, 3)."""
+        total = np.einsum("s,snjk->njk", wx, a)
+        return (total[:, 0, 0], total[:, 0, 1] + zg * total[:, 0, 0],
+                total[:, 1, 1] + 2.0 * zg * total[:, 0, 1] + zg * zg * total[:, 0, 0])
+
+    if roll_inertia_kg_m2 is None:
+        w4 = positive(roll_natural_frequency, "roll_natural_frequency")
+        a4, _, _, _ = table.lateral_coefficients(np.array([w4]), np.zeros(1), np.zeros(1),
+                                                 rho=rho)
+        a22, a24, a44 = (float(v[0]) for v in about_g(a4))
+        inertia = max(c44 / (w4 * w4) - (a44 - a24 * a24 / (mass + a22)),
+                      0.2 * c44 / (w4 * w4))
+    else:
+        inertia = positive(roll_inertia_kg_m2, "roll_inertia_kg_m2")
+
+    a, b, froude, diffraction = table.lateral_coefficients(we, k, np.sin(beta), rho=rho)
+    diffraction = np.where(backwards[None, :, None], diffraction.conj(), diffraction)
+    we = np.where(backwards, -we, we)
+    a22, a24, a44 = about_g(a)
+    b22, b24, b44 = about_g(b)
+    critical = 2.0 * np.sqrt((inertia + a44) * c44)
+    b44 = np.maximum(b44, float(damping_fraction) * critical)
+
+    phase = np.exp(1j * k[None, :] * xi[:, None] * np.cos(beta)[None, :])[..., None]
+    section = -rho * g * phase * froude + rho * we[None, :, None] * w[None, :, None] * (
+        phase * diffraction)
+    force = np.einsum("s,snj->nj", wx, section)
+    f2, f4 = force[:, 0], force[:, 1] + zg * force[:, 0]
+    we2 = we * we
+    z22 = -we2 * (mass + a22) - 1j * we * b22
+    z24 = -we2 * a24 - 1j * we * b24
+    z44 = -we2 * (inertia + a44) - 1j * we * b44 + c44
+    det = z22 * z44 - z24 * z24
+    return dict(sway=(z44 * f2 - z24 * f4) / det, roll=(z22 * f4 - z24 * f2) / det,
+                inertia=inertia)
