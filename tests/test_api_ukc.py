@@ -129,7 +129,9 @@ def test_waves_take_their_allowance_at_every_point_and_beam_seas_load_the_bilges
     for answer in (head, beam):
         assert answer["allowances"]["wave_motion"]["value_m"] > 0.0
         assert answer["least_net_ukc_m"] < calm["least_net_ukc_m"]
-        assert "Jensen, Mansour & Olsen 2004" in answer["allowances"]["wave_motion"]["source"]
+        # the default method: heave, pitch and sway-roll by strip theory in the depth
+        assert "Salvesen, Tuck & Faltinsen 1970" in answer["allowances"]["wave_motion"][
+            "source"]
     bilge = {p["name"]: p["allowances"]["wave_motion"] for p in beam["points"]}
     assert bilge["bilge_port"] != bilge["bilge_starboard"]  # roll lowers one side more
     head_points = {p["name"]: p["allowances"]["wave_motion"] for p in head["points"]}

@@ -20,7 +20,10 @@ gyration that gives the 3-D coupled sway-roll natural frequency (what a roll-dec
 ship would measure).  Both sets of RAOs go through :func:`keel_motion` as RAO tables on the
 same 12 frequencies (so interpolation and truncation are the same) for ``Hs = 1 m`` JONSWAP
 seas of ``Tp`` 10 and 14 s; compared: the standard deviation of the vertical motion at the
-bow, the stern and the two bilges (the wave allowance of the UKC check).
+bow, the stern and the two bilges (the wave allowance of the UKC check).  Strip theory
+(:class:`solver.seakeeping.strip_theory.StripTheoryRaos`) gets the same ``MotionShip``: its
+roll inertia of the mass is the one that gives that roll period with the strips' added
+inertia.
 
 Measured (closed form / 3-D, sigma; printed by the test with ``-s``): see the asserts and
 ``docs/seakeeping.md``.  The issue's target is 10 %; where the closed form is further off the
@@ -203,26 +206,29 @@ def test_keel_point_sigma_against_capytaine(case):
 
 
 def test_strip_theory_keel_motion_against_capytaine(case):
-    """The default wave response of the UKC check (heave and pitch by strip theory with the
-    sections' coefficients in this depth, :mod:`solver.seakeeping.strip_theory`; roll by the
-    closed form) against the 3-D motions: sigma at (bow, stern, port bilge, starboard bilge),
-    strip / 3-D.  Measured:
+    """The default wave response of the UKC check (heave, pitch, and sway-roll by strip
+    theory with the sections' coefficients in this depth, :mod:`solver.seakeeping.
+    strip_theory`) against the 3-D motions: sigma at (bow, stern, port bilge, starboard
+    bilge), strip / 3-D.  Measured (roll by the closed form before the strip sway-roll):
 
-    ============  =====  =========================
-    heading       Tp s   strip theory / 3-D
-    ============  =====  =========================
-    beam 90       10     1.06 1.10 1.08 1.08
-    beam 90       14     1.05 1.09 1.34 0.89
-    bow-q. 135    10     1.06 1.14 0.69 0.88
-    bow-q. 135    14     1.00 1.08 1.13 0.61
-    head 180      10     1.03 1.13 0.99 0.96
-    head 180      14     0.95 1.02 1.00 0.98
-    ============  =====  =========================
+    ============  =====  =========================  =========================
+    heading       Tp s   strip theory / 3-D         (closed-form roll)
+    ============  =====  =========================  =========================
+    beam 90       10     1.05 1.10 1.07 1.08        1.06 1.10 1.08 1.08
+    beam 90       14     1.04 1.08 1.06 1.07        1.05 1.09 1.34 0.89
+    bow-q. 135    10     1.06 1.13 0.88 0.95        1.06 1.14 0.69 0.88
+    bow-q. 135    14     1.00 1.07 0.95 0.93        1.00 1.08 1.13 0.61
+    head 180      10     1.03 1.13 0.98 0.95        1.03 1.13 0.99 0.96
+    head 180      14     0.95 1.02 1.01 0.98        0.95 1.02 1.00 0.98
+    ============  =====  =========================  =========================
 
-    Bow and stern, where the clearance is least in head and quartering seas, are within
-    -5 % / +14 % in every case (the closed form: -40 %), so are the bilges in head seas; the
-    bilges in oblique seas carry the closed-form roll (its heave-roll phase) and stay
-    within -39 % / +34 %.
+    Bow and stern within -5 % / +14 % in every case (the closed form: -40 %); the bilges
+    within -13 % / +8 % in every heading (with the closed-form roll: -39 % / +34 %), the
+    10 % of the issue met except at the port bilge in bow-quartering seas of Tp 10 s
+    (-12.4 %: the strip roll there is 15-25 % below the 3-D one near resonance, lambda/L
+    0.85-1.4, while in beam seas it is 5 % above).  The mass roll inertia the strips infer
+    from the 3-D roll period is that of a radius 0.32 B (the 3-D mass: 0.35 B): the
+    rectangles' roll added inertia is that much too large (``docs/seakeeping.md``).
     """
     from solver.seakeeping.strip_theory import StripTheoryRaos, strip_section_table
     from solver.strip import strip_hull_from_section_hull
@@ -239,4 +245,4 @@ def test_strip_theory_keel_motion_against_capytaine(case):
             if beta == 180.0:
                 np.testing.assert_allclose(ratio[2:], 1.0, atol=0.06)
             else:
-                assert np.all((ratio[2:] > 0.5) & (ratio[2:] < 1.45)), (beta, tp, ratio)
+                assert np.all((ratio[2:] > 0.86) & (ratio[2:] < 1.10)), (beta, tp, ratio)

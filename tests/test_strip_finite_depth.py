@@ -1,10 +1,12 @@
-"""Heave of sections in finite depth (eigenfunction matching) and the strip theory built on it.
+"""Heave, sway and roll of sections in finite depth (eigenfunction matching) and the strip
+theory built on it.
 
 Independent references: Frank's close-fit source method in deep water
-(:mod:`solver.strip.sections`, another method and Green function), the radiated-energy
-damping (the far field alone), the squeeze-film limit of a small keel clearance
-(``a33 -> rho B^3 / (12 (h - d))``, the lubrication limit of the flow under a flat
-bottom), and the long-wave limits of heave and pitch.  The comparison with a 3-D panel
+(:mod:`solver.strip.sections`, another method and Green function; for the antisymmetric
+modes itself checked on the semicircle, whose roll about its centre moves no water), the
+radiated-energy damping (the far field alone), the squeeze-film limit of a small keel
+clearance (``a33 -> rho B^3 / (12 (h - d))``, the lubrication limit of the flow under a flat
+bottom), and the long-wave limits of heave, pitch and roll.  The comparison with a 3-D panel
 code (Capytaine) is in ``tests/test_seakeeping_capytaine.py``.
 """
 
@@ -20,10 +22,15 @@ from solver.strip import strip_theory_motions, wigley_strip_hull
 from solver.strip.finite_depth import (
     finite_depth_section_coefficients,
     rectangle_heave,
+    rectangle_sway_roll,
     section_table,
 )
-from solver.strip.sections import section_coefficients
-from solver.strip.stf import strip_raos
+from solver.strip.sections import (
+    section_coefficients,
+    section_sway_roll_coefficients,
+    semicircle_contour,
+)
+from solver.strip.stf import strip_raos, strip_roll_at
 
 RHO = 1025.0
 G = 9.80665
@@ -174,3 +181,149 @@ def test_deep_water_is_taken_at_ten_drafts_close_to_franks_strip_theory():
     np.testing.assert_allclose(np.abs(heave[:, 0]) / np.abs(deep.heave), 1.0, atol=0.06)
     ratio = np.abs(pitch[:, 0]) / np.abs(deep.pitch)
     assert np.all((ratio > 0.99) & (ratio < 1.12)), ratio
+
+
+# ---------------------------------------------------------------------------- sway and roll
+def _diagonal_scale(p):
+    """``sqrt(|P_jj P_kk|)``: the scale of each entry of a 2 x 2 coefficient matrix."""
+    diag = np.abs(np.einsum("...jj->...j", p))
+    return np.sqrt(diag[..., :, None] * diag[..., None, :])
+
+
+@pytest.mark.parametrize("depth_over_draft", [1.05, 1.5, 3.0])
+def test_sway_roll_pressure_damping_equals_radiated_energy(depth_over_draft):
+    """``b22, b24, b44`` from the pressure on the walls and bottom equal those from the waves
+    radiated to infinity, ``2 rho omega k0 N0 Re(A0_j conj A0_k)`` (within 1e-3 of
+    ``sqrt(b_jj b_kk)`` with 40 modes; the difference falls as the modes grow)."""
+    a, d = np.array([8.7, 4.0, 1.0]), np.array([7.0, 6.0, 2.0])
+    h = depth_over_draft * d.max()
+    w = np.array([0.2, 0.5, 0.9, 1.4])
+    out = rectangle_sway_roll(a, d, h, w, n_modes=40)
+    b_pressure = w[None, :, None, None] * out["force"].imag
+    assert np.all(np.einsum("snjj->snj", b_pressure) > 0.0)
+    assert np.all(np.abs(b_pressure - out["energy"]) <= 1e-3 * _diagonal_scale(b_pressure))
+
+
+@pytest.mark.parametrize("depth_over_draft", [1.05, 1.5, 3.0])
+def test_sway_roll_coupling_is_symmetric(depth_over_draft):
+    """``a24 = a42`` and ``b24 = b42``: the sway force of the roll potential (on the walls)
+    and the roll moment of the sway potential (walls and bottom) are different integrals of
+    different solutions; they agree within 1e-3 of ``sqrt(|P22 P44|)``."""
+    a, d = np.array([8.7, 4.0, 1.0]), np.array([7.0, 6.0, 2.0])
+    p = rectangle_sway_roll(a, d, depth_over_draft * d.max(), np.array([0.2, 0.5, 0.9, 1.4]),
+                            n_modes=40)["force"]
+    scale = _diagonal_scale(p)[..., 0, 1]
+    assert np.all(np.abs(p[..., 0, 1] - p[..., 1, 0]) <= 1e-3 * scale)
+
+
+def test_franks_roll_of_a_semicircle_about_its_centre_moves_no_water():
+    """Every normal of a semicircle passes through its centre: rolling about it, ``y n_z -
+    z n_y = 0``, so ``a44 = b44 = a24 = 0`` exactly, and the close-fit sway damping equals
+    the radiated-energy one (the antisymmetric Green function's far field)."""
+    y, z = semicircle_contour(1.0, 40)
+    w = np.sqrt(np.array([0.2, 0.5, 1.0, 1.5]) * G)
+    out = section_sway_roll_coefficients(y, z, w, RHO, G)
+    scale = RHO * math.pi / 2.0
+    assert np.all(np.abs(out["added_mass"][:, 1, :]) < 1e-10 * scale)
+    assert np.all(np.abs(out["damping"][:, 1, :]) < 1e-10 * scale)
+    np.testing.assert_allclose(out["damping_energy"][:, 0, 0], out["damping"][:, 0, 0],
+                               rtol=5e-3)
+
+
+@pytest.mark.parametrize("half_beam, draft", [(1.0, 1.0), (1.0, 2.0)])
+def test_sway_roll_deep_water_limit_matches_franks_close_fit(half_beam, draft):
+    """Rectangles ``B/T = 2`` and ``1`` in ``h = 20 a`` against Frank's deep-water close-fit
+    for the antisymmetric modes (another method and Green function), ``K a`` 0.2-1.5:
+    ``a22, a24, a44`` within 4 %, ``b22, b24, b44`` within 1.5 % (measured: 3.2 % at most,
+    in ``a24`` at ``K a = 1.5``; 0.6 %)."""
+    y, z = _rectangle_contour(half_beam, draft, 80)
+    w = np.sqrt(np.array([0.2, 0.5, 1.0, 1.5]) * G / half_beam)
+    frank = section_sway_roll_coefficients(y, z, w, RHO, G)
+    out = rectangle_sway_roll([half_beam], [draft], 20.0 * half_beam, w, n_modes=80)
+    added = RHO * out["force"].real[0]
+    damping = RHO * w[:, None, None] * out["force"].imag[0]
+    np.testing.assert_allclose(added, frank["added_mass"], rtol=0.04)
+    np.testing.assert_allclose(damping, frank["damping"], rtol=0.015)
+
+
+def test_sway_roll_modes_converge_in_shallow_water():
+    """Series 60 midship rectangle at h/T = 1.5: 10 modes (the section table's) within
+    0.5 % of 160 in sway and 3 % in roll and the coupling (the roll moment converges more
+    slowly: the corner); on the keel-point motions of the Capytaine comparison 10 modes
+    against 40 change sigma by less than 0.3 %."""
+    w = np.array([0.3, 0.6, 1.0])
+    coarse = rectangle_sway_roll([8.7], [6.97], 10.45, w, n_modes=10)["force"]
+    fine = rectangle_sway_roll([8.7], [6.97], 10.45, w, n_modes=160)["force"]
+    error = np.abs(coarse - fine).max(axis=(0, 1)) / np.abs(fine).max(axis=(0, 1))
+    assert error[0, 0] < 5e-3 and error.max() < 0.03
+
+
+@pytest.mark.parametrize("depth_over_draft", [1.5, 3.0])
+def test_long_beam_waves_roll_follows_the_wave_slope(depth_over_draft):
+    """lambda = 20 L, beam seas, at rest, no viscous damping: the roll equals the wave slope
+    ``i k`` (port up under a crest coming from starboard) within 1 %: free in sway, the ship
+    moves with the water and tilts with its surface (the Froude-Krylov moment on the real
+    contour, the diffraction on the rectangles and the restoring ``rho g V GM`` must agree
+    for that)."""
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    depth = depth_over_draft * 6.25
+    table = section_table(hull.contour_y, hull.contour_z, depth,
+                          np.geomspace(0.02, 4.0, 24))
+    k = 2 * math.pi / 2000.0
+    w = math.sqrt(G * k * math.tanh(k * depth))
+    for gm in (0.5, 2.0):
+        roll = strip_roll_at(hull, table, 0.0, [w], [math.pi / 2], gm_m=gm,
+                             roll_natural_frequency=0.6, lcg_m=50.0)["roll"][0]
+        assert roll / (1j * k) == pytest.approx(1.0, abs=0.01)
+
+
+def test_roll_changes_sign_with_the_side_the_waves_come_from():
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.02, 4.4, 24))
+    w = np.linspace(0.4, 1.5, 7)
+    kw = dict(gm_m=1.0, roll_natural_frequency=0.6, damping_fraction=0.1, lcg_m=50.0)
+    r1 = strip_roll_at(hull, table, 4.0, w, np.full(7, 2.2), **kw)
+    r2 = strip_roll_at(hull, table, 4.0, w, np.full(7, -2.2), **kw)
+    np.testing.assert_allclose(r1["roll"], -r2["roll"], rtol=1e-10, atol=1e-14)
+    assert np.all(np.abs(r1["roll"]) > 0.0)
+
+
+def test_roll_peaks_at_the_given_natural_frequency():
+    """The mass inertia is set so that the coupled sway-roll natural frequency, with the
+    strips' added inertia, is the one given: with 2 % of critical damping the beam-sea roll
+    peaks within 1 % of it."""
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.05, 4.4, 48))
+    w4 = 0.55
+    w = np.linspace(0.4, 0.7, 301)
+    out = strip_roll_at(hull, table, 0.0, w, np.full(w.size, math.pi / 2), gm_m=0.8,
+                        roll_natural_frequency=w4, damping_fraction=0.02, lcg_m=50.0)
+    assert w[np.argmax(np.abs(out["roll"]))] == pytest.approx(w4, rel=0.01)
+
+
+def test_strip_theory_raos_take_the_strip_roll_and_the_closed_form_without_it():
+    """``StripTheoryRaos`` gives the sway-roll of the strips; a section table without the
+    lateral radiation (heave only) falls back to the closed-form roll, heave and pitch
+    unchanged."""
+    import dataclasses
+
+    from solver.seakeeping import MotionShip, closed_form_raos
+    from solver.seakeeping.strip_theory import StripTheoryRaos
+
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.05, 4.4, 24))
+    ship = MotionShip(100.0, 10.0, 6.25, 0.56, 0.8, roll_radius_m=4.0)
+    w, beta = np.linspace(0.4, 1.5, 5)[:, None], np.array([[2.2, math.pi / 2]])
+    strip = StripTheoryRaos(ship, hull, table, 2.0).at(w, beta, w)
+    heave_only = dataclasses.replace(table, lateral_force=None, lateral_bottom_phi=None,
+                                     lateral_wall_phi=None)
+    fallback = StripTheoryRaos(ship, hull, heave_only, 2.0).at(w, beta, w)
+    w_e = np.broadcast_arrays(w, beta)[0]
+    roll = strip_roll_at(hull, table, 2.0, w_e.ravel(), np.broadcast_to(beta, w_e.shape).ravel(),
+                         gm_m=0.8, roll_natural_frequency=ship.roll_natural_frequency,
+                         damping_fraction=ship.roll_damping_fraction,
+                         lcg_m=ship.x_ref_m)["roll"]
+    np.testing.assert_allclose(strip.roll.ravel(), roll, rtol=1e-12)
+    np.testing.assert_allclose(fallback.roll, closed_form_raos(ship, w, beta, 2.0, 10.0).roll,
+                               rtol=1e-12)
+    np.testing.assert_allclose(fallback.heave, strip.heave, rtol=1e-12)

@@ -195,8 +195,8 @@ class PolicySpec(RequestModel):
 class MethodsSpec(RequestModel):
     squat: str = Field("slender_body", description="One of: " + ", ".join(SQUAT_METHODS))
     motions: str = Field("fast", description="One of: " + ", ".join(MOTION_METHODS) + ". "
-                         "fast: heave and pitch by strip theory with the sections' coefficients "
-                         "in the water depth, roll by the closed form; strip_theory: the same, "
+                         "fast: heave, pitch and sway-roll by strip theory with the sections' "
+                         "coefficients in the water depth; strip_theory: the same, "
                          "refused where the hull cannot be cut into strips; closed_form: "
                          "Jensen, Mansour & Olsen 2004; panel: the RAOs of a finished 3-D wave "
                          "run of this ship (wave_run_id); dvk: the Finnish calculator's "

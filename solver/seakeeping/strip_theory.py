@@ -1,14 +1,24 @@
-"""Heave and pitch by strip theory in finite depth, roll by the closed form: the fast RAOs.
+"""Heave, pitch and roll by strip theory in finite depth: the fast RAOs.
 
-:class:`StripTheoryRaos` gives :func:`solver.seakeeping.keel_motion` the heave and pitch of
-Salvesen, Tuck & Faltinsen's (1970) strip theory with each section's coefficients in the
-water depth (:mod:`solver.strip.finite_depth`: the rectangle of the section's beam and area,
-solved exactly by matched eigenfunctions), at every wave frequency and direction of the sea
-state, and the roll of Jensen, Mansour & Olsen (2004) (:mod:`solver.seakeeping.closed_form`).
-In shallow water this removes the two faults of the closed form in head and quartering seas
-(the box without taper, the deep-water added mass): see ``docs/seakeeping.md`` for the
-comparison with a 3-D panel code.  The section table is built once per hull and depth and
-serves every speed and heading.
+:class:`StripTheoryRaos` gives :func:`solver.seakeeping.keel_motion` the heave and pitch and
+the coupled sway-roll (yaw held, a ship holding its course) of Salvesen, Tuck & Faltinsen's
+(1970) strip theory with each section's coefficients in the water depth
+(:mod:`solver.strip.finite_depth`: the rectangle of the section's beam and area, heave, sway
+and roll solved exactly by matched eigenfunctions), at every wave frequency and direction
+of the sea state.  In shallow water this removes the faults of the closed form of Jensen,
+Mansour & Olsen (2004) in head and quartering seas (the box without taper, the deep-water
+added mass) and its roll's heave-roll phase in oblique seas: see ``docs/seakeeping.md``
+for the comparison with a 3-D panel code.  The section table is built once per hull and
+depth and serves every speed and heading; a table without the sway-roll radiation falls
+back to the closed-form roll.
+
+Roll: the ship's particulars (:class:`MotionShip`) give the roll natural frequency
+``sqrt(g GM) / r44`` (``r44`` the radius of gyration with the added inertia, as for the
+closed form); the strips set the roll inertia of the mass to give it with their own added
+inertia (:func:`solver.strip.stf.strip_roll_at`), and the centre of gravity the one ``GM``
+implies on the strips.  Viscous roll damping: the total raised to
+``ship.roll_damping_fraction`` of critical where the radiation damping is less (the
+closed form's rule).
 """
 
 from __future__ import annotations
@@ -21,11 +31,16 @@ import numpy as np
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
 from solver.strip.finite_depth import MAX_NU_H, SectionTable, section_table
-from solver.strip.stf import StripHull, strip_raos_at, strip_roll_at
+from solver.strip.stf import ROLL_INERTIA_FLOOR, StripHull, strip_raos_at, strip_roll_at
 
-SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28; "
-          "sections as rectangles by eigenfunction matching, Mei & Black 1969); roll "
-          "by Jensen, Mansour & Olsen 2004")
+SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28: "
+          "heave, pitch and sway-roll, yaw held; sections as rectangles by eigenfunction "
+          "matching, Mei & Black 1969); viscous roll damping raised to a fraction of "
+          "critical")
+
+SOURCE_CLOSED_FORM_ROLL = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, "
+                           "eqs 22-28; sections as rectangles by eigenfunction matching, Mei "
+                           "& Black 1969); roll by Jensen, Mansour & Olsen 2004")
 
 COARSE_FREQUENCIES = 40
 """Frequencies at which heave and pitch are solved for a sea state's grid (interpolated)."""
@@ -118,10 +133,22 @@ class StripTheoryRaos:
         """Every frequency (computed, not tabulated)."""
         return 0.0, math.inf
 
+    def __post_init__(self):
+        if not self.table.has_lateral:
+            object.__setattr__(self, "source", SOURCE_CLOSED_FORM_ROLL)
+
     def validity_warnings(self, speed_m_s: float) -> list[str]:
-        """Where strip theory or the closed-form roll leaves its range (plain words)."""
+        """Where strip theory (or the closed-form roll) leaves its range (plain words)."""
         ship = self.ship
-        out = [w for w in validity_warnings(ship, speed_m_s, None) if "roll" in w]
+        if self.table.has_lateral:
+            out = []
+            if self._roll_inertia_floored:
+                out.append(f"strip-theory roll: the roll period of r44 = "
+                           f"{ship.roll_radius:.2f} m is shorter than the sections' added "
+                           "inertia allows; the ship's own roll inertia was raised to 0.2 of "
+                           "the total (give the roll radius with the added inertia)")
+        else:
+            out = [w for w in validity_warnings(ship, speed_m_s, None) if "roll" in w]
         fn = speed_m_s / math.sqrt(self.gravity * ship.lpp_m)
         if fn > 0.4:
             out.append(f"strip-theory motions: Froude number {fn:.2f} above 0.4, beyond "
@@ -174,14 +201,26 @@ class StripTheoryRaos:
                                      depth_m=self._depth)
         if not self.table.has_lateral:
             return heave, pitch, None
+        return heave, pitch, self._roll(omega, beta)["roll"]
+
+    def _roll(self, omega, beta) -> dict:
         ship = self.ship
-        roll = strip_roll_at(self.hull, self.table, self.speed_m_s, omega, beta,
-                             gm_m=ship.gm_m,
-                             roll_natural_frequency=math.sqrt(self.gravity * ship.gm_m)
-                             / ship.roll_radius,
+        return strip_roll_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                             gm_m=ship.gm_m, roll_natural_frequency=self._roll_frequency,
                              damping_fraction=ship.roll_damping_fraction, rho=self.rho,
-                             g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)["roll"]
-        return heave, pitch, roll
+                             g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)
+
+    @property
+    def _roll_frequency(self) -> float:
+        """``sqrt(g GM) / r44``, rad/s."""
+        return math.sqrt(self.gravity * self.ship.gm_m) / self.ship.roll_radius
+
+    @property
+    def _roll_inertia_floored(self) -> bool:
+        """Whether :func:`strip_roll_at` floored the mass roll inertia for this roll period."""
+        inertia = self._roll(np.array([1.0]), np.array([math.pi / 2]))["inertia"]
+        c44 = self.rho * self.gravity * self.hull.volume_m3 * self.ship.gm_m
+        return inertia <= ROLL_INERTIA_FLOOR * c44 / self._roll_frequency ** 2 * (1 + 1e-12)
 
     @property
     def _depth(self) -> float:

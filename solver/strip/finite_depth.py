@@ -1,4 +1,5 @@
-"""Heave of ship sections in water of finite depth: the rectangle by eigenfunction matching.
+"""Heave, sway and roll of ship sections in water of finite depth: the rectangle by
+eigenfunction matching.
 
 In shallow water (``h/T`` below about 3) a section's heave added mass grows with the squeeze
 of the flow through the gap under the keel and its damping falls; deep-water coefficients
@@ -40,6 +41,27 @@ and, independently, the radiated energy gives ``b33 = 2 rho omega k_0 |A_0|^2
 int_0^h cosh^2(k_0 u) du``; the two are compared in the tests.  The series converges
 algebraically (the corners); ``n_modes = 40`` keeps ``a33`` within about 0.3 % of the
 converged value for ship sections (tests).
+
+Sway and roll (:func:`rectangle_sway_roll`)
+--------------------------------------------
+The antisymmetric problems -- unit sway, and unit roll about the centre of the waterline
+(port up) -- by the same matching: the potential is odd in ``y``; outside the same modes
+with ``sign(y)``, under the section ``C_0 y/a + sum C_n sinh(lambda_n y)/sinh(lambda_n a)
+cos(lambda_n u)`` plus, for roll, the particular solution ``y u^2/(2g) - y^3/(6g)`` of the
+moving bottom; the walls' velocity (``1``; ``-z``) enters the flux condition.  ``a22, a24 =
+a42, a44`` and ``b22, b24, b44`` per unit length from the pressure on walls and bottom,
+every integral in closed form; the radiated energy gives the damping independently.
+
+The rectangle is a rough form for roll: its sharp bilge raises the roll added inertia and
+changes the roll radiation damping against a rounded bilge (measured in deep water with
+Frank's close-fit on the real sections, :func:`solver.strip.sections.
+section_sway_roll_coefficients`: ``docs/seakeeping.md``).  It is kept because in shallow
+water no other form is solved exactly here, the added inertia is absorbed by the roll
+period the ship is given (the roll inertia of the mass is inferred with it,
+:func:`solver.strip.stf.strip_roll_at`), the radiation damping is small beside the viscous
+one, and the Froude-Krylov moment is taken on the real contour; of the rectangles tried
+against a 3-D solution (equal area and beam; equal area and keel depth; between the two),
+equal area and beam was the closest.
 
 Wave excitation (for :func:`solver.strip.strip_theory_motions`)
 ----------------------------------------------------------------

@@ -1,5 +1,6 @@
-"""Heave and pitch of a ship with forward speed in regular waves: the strip theory of Salvesen,
-Tuck & Faltinsen (1970, "Ship motions and sea loads", SNAME Trans. 78, 250-287; "STF").
+"""Heave, pitch, sway and roll of a ship with forward speed in regular waves: the strip theory
+of Salvesen, Tuck & Faltinsen (1970, "Ship motions and sea loads", SNAME Trans. 78, 250-287;
+"STF").
 
 Axes and conventions
 --------------------
@@ -39,6 +40,19 @@ step: no diffraction problem is solved)::
     F5_D =  i omega_e rho int xi h dx - rho U int h dx
 
 Equations of motion: ``[-omega_e^2 (M + A) - i omega_e B + C] eta = F``.
+
+Sway and roll (:func:`strip_roll_at`)
+-------------------------------------
+STF's lateral equations (sway, yaw, roll) with yaw held, as a ship holding its course.
+Without transom terms STF's sway-roll coefficients are the sectional ones integrated over
+the length (their forward-speed corrections are end terms, zero where the sections close),
+and the excitation is the heave one's with the sway and roll normals ``N_2 = n_y``, ``N_4 =
+y n_z - z n_y`` (Froude-Krylov and the Green's-theorem diffraction step with the sectional
+sway and roll potentials; no speed term for ``j = 2, 4``).  Roll about the centre of gravity
+``z_G``, the one the metacentric height implies on the strips (``z_B + BM - GM``), restoring
+``C44 = rho g V GM``; the viscous roll damping is the rule of
+:mod:`solver.seakeeping.closed_form` (the total raised to a fraction of critical where the
+radiation damping is less).  See :func:`strip_roll_at` for the formulas.
 """
 
 from __future__ import annotations
@@ -56,6 +70,10 @@ from solver.strip.sections import section_coefficients
 from solver.validation import finite_number, finite_vector, positive
 
 _DENSE = 801
+
+ROLL_INERTIA_FLOOR = 0.2
+"""Least roll inertia of the mass, as a fraction of ``C44 / omega_4^2``, when it is inferred
+from a roll natural frequency (:func:`strip_roll_at`)."""
 
 
 # ====================================================================== hull description
@@ -588,7 +606,8 @@ def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m
     roll_natural_frequency : float, optional
         The coupled sway-roll natural frequency ``omega_4 = sqrt(C44 / (I44 + A44 -
         A24^2 / (m + A22)))``, rad/s: ``I44`` (of the mass about ``G``) is set to give it
-        with the strip added inertia at ``omega_4`` (floored at 0.2 of ``C44/omega_4^2``).
+        with the strip added inertia at ``omega_4`` (floored at :data:`ROLL_INERTIA_FLOOR`
+        of ``C44/omega_4^2``).
     roll_inertia_kg_m2 : float, optional
         ``I44`` of the mass about ``G`` instead, kg m^2.
     damping_fraction : float
@@ -628,7 +647,7 @@ def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m
                                                  rho=rho)
         a22, a24, a44 = (float(v[0]) for v in about_g(a4))
         inertia = max(c44 / (w4 * w4) - (a44 - a24 * a24 / (mass + a22)),
-                      0.2 * c44 / (w4 * w4))
+                      ROLL_INERTIA_FLOOR * c44 / (w4 * w4))
     else:
         inertia = positive(roll_inertia_kg_m2, "roll_inertia_kg_m2")
 

@@ -191,8 +191,8 @@ class PassingInput:
 class Methods:
     """``squat``: ``slender_body``, ``envelope`` (the largest of slender-body theory and the
     empirical formulas inside their validity range at each point) or one empirical formula;
-    ``motions``: spectral keel-point statistics with the RAOs of ``strip_theory`` (heave and
-    pitch by strip theory in the water depth, roll by the closed form), ``closed_form``
+    ``motions``: spectral keel-point statistics with the RAOs of ``strip_theory`` (heave,
+    pitch and sway-roll by strip theory in the water depth), ``closed_form``
     (Jensen, Mansour & Olsen 2004 with the finite-depth incident wave) or ``fast`` (strip
     theory where the hull's sections allow it, else the closed form), ``panel`` (the RAO
     table ``raos`` of a 3-D wave run of this ship, run once and reused); or ``dvk`` (the
