@@ -327,3 +327,22 @@ def test_strip_theory_raos_take_the_strip_roll_and_the_closed_form_without_it():
     np.testing.assert_allclose(fallback.roll, closed_form_raos(ship, w, beta, 2.0, 10.0).roll,
                                rtol=1e-12)
     np.testing.assert_allclose(fallback.heave, strip.heave, rtol=1e-12)
+
+
+def test_the_kept_wave_factors_give_the_same_coefficients():
+    """The incident-wave factors a table keeps for repeated waves (the speed searches) give
+    what a fresh evaluation gives, and another heading does not reuse them."""
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.05, 4.4, 24))
+    fresh = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.05, 4.4, 24))
+    w = np.linspace(0.4, 1.5, 6)
+    k = wavenumber(w, 10.0)
+    s = np.full(6, 0.6)
+    first = table.all_coefficients(w, k, s)
+    again = table.all_coefficients(w * 1.1, k, s)       # same waves, other encounter
+    other = table.all_coefficients(w, k, -s)
+    for got, want in zip(again, fresh.all_coefficients(w * 1.1, k, s), strict=True):
+        for x, y in zip(got, want, strict=True):
+            np.testing.assert_array_equal(x, y)
+    np.testing.assert_allclose(other[1][2], -first[1][2], rtol=1e-12)   # lateral F-K odd
+    assert s.flags.writeable

@@ -25,13 +25,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
 from solver.strip.finite_depth import MAX_NU_H, SectionTable, section_table
-from solver.strip.stf import ROLL_INERTIA_FLOOR, StripHull, strip_raos_at, strip_roll_at
+from solver.strip.stf import (
+    ROLL_INERTIA_FLOOR,
+    StripHull,
+    roll_inertia_kg_m2_for,
+    strip_motions_at,
+    strip_raos_at,
+)
 
 SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28: "
           "heave, pitch and sway-roll, yaw held; sections as rectangles by eigenfunction "
@@ -194,21 +201,24 @@ class StripTheoryRaos:
     def _motions(self, omega, beta):
         """Heave, pitch and the strip roll (None for a table without the sway-roll
         radiation) at pairs ``(omega, beta)``."""
-        heave, pitch = strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
-                                     rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
-                                     vcg_m=self.vcg_m,
-                                     radius_of_gyration_m=self.ship.pitch_radius,
-                                     depth_m=self._depth)
-        if not self.table.has_lateral:
-            return heave, pitch, None
-        return heave, pitch, self._roll(omega, beta)["roll"]
-
-    def _roll(self, omega, beta) -> dict:
         ship = self.ship
-        return strip_roll_at(self.hull, self.table, self.speed_m_s, omega, beta,
-                             gm_m=ship.gm_m, roll_natural_frequency=self._roll_frequency,
-                             damping_fraction=ship.roll_damping_fraction, rho=self.rho,
-                             g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)
+        common = dict(rho=self.rho, g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)
+        vertical = dict(vcg_m=self.vcg_m, radius_of_gyration_m=ship.pitch_radius)
+        if not self.table.has_lateral:
+            return (*strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                                   **common, **vertical), None)
+        out = strip_motions_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                               gm_m=ship.gm_m, roll_inertia_kg_m2=self._roll_inertia,
+                               damping_fraction=ship.roll_damping_fraction, **common,
+                               **vertical)
+        return out["heave"], out["pitch"], out["roll"]
+
+    @cached_property
+    def _roll_inertia(self) -> float:
+        """The roll inertia of the mass that gives the ship's roll period on these strips."""
+        return roll_inertia_kg_m2_for(self.hull, self.table, gm_m=self.ship.gm_m,
+                                      roll_natural_frequency=self._roll_frequency, rho=self.rho,
+                                      g=self.gravity)
 
     @property
     def _roll_frequency(self) -> float:
@@ -218,9 +228,9 @@ class StripTheoryRaos:
     @property
     def _roll_inertia_floored(self) -> bool:
         """Whether :func:`strip_roll_at` floored the mass roll inertia for this roll period."""
-        inertia = self._roll(np.array([1.0]), np.array([math.pi / 2]))["inertia"]
         c44 = self.rho * self.gravity * self.hull.volume_m3 * self.ship.gm_m
-        return inertia <= ROLL_INERTIA_FLOOR * c44 / self._roll_frequency ** 2 * (1 + 1e-12)
+        return self._roll_inertia <= ROLL_INERTIA_FLOOR * c44 / self._roll_frequency ** 2 * (
+            1.0 + 1e-12)
 
     @property
     def _depth(self) -> float:

@@ -79,6 +79,7 @@ finite-depth decay of the incident pressure and velocities (the deep-water ``exp
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,6 +92,12 @@ from solver.validation import finite_vector, positive
 
 DEFAULT_MODES = 40
 """Modes in each region (the tests show the convergence)."""
+
+WAVE_CACHE_SIZE = 4
+"""Sets of incident-wave factors on a table's contours kept (the last few; the searches over
+speed meet the same waves on the same table again)."""
+
+_WAVE_FACTORS: dict = {}
 
 MAX_NU_H = 300.0
 """Largest ``omega^2 h / g`` taken (``cosh k_0 h`` stays far from overflow)."""
@@ -383,8 +390,8 @@ class SectionTable:
         ``n_y ds`` of the same segments, m (the lateral Froude-Krylov force).
     lateral_force : ndarray of complex, shape (s, g, 2, 2), optional
         ``P_jk`` of :func:`rectangle_sway_roll` (sway, roll about the waterline centre).
-    lateral_bottom_phi : ndarray of complex, shape (s, g, q, 2), optional
-    lateral_wall_phi : ndarray of complex, shape (s, g, r, 2), optional
+    lateral_bottom_phi : ndarray of complex, shape (s, g, 2, q), optional
+    lateral_wall_phi : ndarray of complex, shape (s, g, 2, r), optional
         The sway and roll potentials on the bottom and wall points; without these three
         (a table of heave only) :meth:`lateral_coefficients` is not available.
     """
@@ -440,33 +447,18 @@ class SectionTable:
             ``a33`` (kg/m), ``b33`` (kg/(m s)), the Froude-Krylov integral (m) and the
             diffraction integral (m^2) of the module notes.
         """
+        return self._heave_terms(self._shared(omega, wavenumber_rad_m, heading_sin), rho)
+
+
+    def lateral_radiation(self, omega, *, rho: float = SEAWATER_DENSITY_KG_M3):
+        """Sway-roll added mass and damping ``a_jk``, ``b_jk`` at frequencies ``omega``
+        (rad/s), shape (s, n, 2, 2): kg/m, kg, kg m (and per second); roll about the centre
+        of the waterline."""
+        if not self.has_lateral:
+            raise InputError("table", "this section table has no sway-roll radiation")
         w = np.asarray(omega, dtype=float)
-        k = np.asarray(wavenumber_rad_m, dtype=float)
-        s = np.asarray(heading_sin, dtype=float)
-        j0, j1, t = self._interpolate(w)
-
-        def at(table):
-            return _linear(table, j0, j1, t)
-
-        force = at(self.force)
-        added = rho * force.real
-        damping = rho * w[None, :] * force.imag
-        h = self.depth_m
-        ks = (k * s)[None, :, None]
-        decay = _cosh_ratio(k[None, :, None], self.froude_krylov_z[:, None, :] + h, h)
-        froude = 2.0 * np.einsum("sp,snp->sn", self.froude_krylov_nz_ds,
-                                 decay * np.cos(ks * self.froude_krylov_y[:, None, :]))
-        a, d = self.half_beam_m, self.draft_m
-        yq = self.bottom_y[None, None, :] * a[:, None, None]                  # (s, 1, q)
-        bottom = a[:, None] * np.einsum("snq,snq,q->sn", at(self.bottom_phi),
-                                        np.cos(ks * yq), self.bottom_weights)
-        bottom_term = -2.0 * bottom * _sinh_ratio(k[None, :], h - d[:, None], h)
-        wall = np.einsum("snr,snr,sr->sn", at(self.wall_phi),
-                         _sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h),
-                         self.wall_weights)
-        wall_term = -2.0 * s[None, :] * np.sin(k[None, :] * s[None, :] * a[:, None]) * wall
-        return added, damping, froude, bottom_term + wall_term
-
+        force = _linear(self.lateral_force, *self._interpolate(w))
+        return rho * force.real, rho * w[None, :, None, None] * force.imag
 
     def lateral_coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
                              rho: float = SEAWATER_DENSITY_KG_M3):
@@ -497,33 +489,79 @@ class SectionTable:
         """
         if not self.has_lateral:
             raise InputError("table", "this section table has no sway-roll radiation")
+        return self._lateral_terms(self._shared(omega, wavenumber_rad_m, heading_sin), rho)
+
+    def all_coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
+                         rho: float = SEAWATER_DENSITY_KG_M3):
+        """:meth:`coefficients` and :meth:`lateral_coefficients` at once (the incident wave's
+        factors on the contours computed once): a pair of their tuples."""
+        shared = self._shared(omega, wavenumber_rad_m, heading_sin)
+        return self._heave_terms(shared, rho), self._lateral_terms(shared, rho)
+
+    def _shared(self, omega, wavenumber_rad_m, heading_sin) -> dict:
+        """The interpolation weights and the incident wave's factors on the contours."""
         w = np.asarray(omega, dtype=float)
+        return dict(self._wave_factors(wavenumber_rad_m, heading_sin), w=w,
+                    index=self._interpolate(w))
+
+    def _wave_factors(self, wavenumber_rad_m, heading_sin) -> dict:
+        """The incident wave's factors on the contours, which depend on the waves alone
+        (read-only arrays; the last :data:`WAVE_CACHE_SIZE` are kept)."""
         k = np.asarray(wavenumber_rad_m, dtype=float)
         s = np.asarray(heading_sin, dtype=float)
-        j0, j1, t = self._interpolate(w)
-        force = _linear(self.lateral_force, j0, j1, t)
-        added = rho * force.real
-        damping = rho * w[None, :, None, None] * force.imag
+        key = (id(self), k.tobytes(), s.tobytes())
+        held = _WAVE_FACTORS.get(key)
+        if held is not None and held[0]() is self:
+            return held[1]
         h = self.depth_m
+        a, d = self.half_beam_m, self.draft_m
         ks = (k * s)[None, :, None]
         decay = _cosh_ratio(k[None, :, None], self.froude_krylov_z[:, None, :] + h, h)
-        odd = decay * np.sin(ks * self.froude_krylov_y[:, None, :])           # (s, n, p)
+        across = decay * np.exp(1j * ks * self.froude_krylov_y[:, None, :])      # (s, n, p)
+        bottom = np.exp(1j * ks * self.bottom_y[None, None, :] * a[:, None, None])
+        found = dict(
+            s=s.copy(), across=across,
+            bottom=bottom * (a[:, None] * self.bottom_weights[None, :])[:, None, :],
+            edge=np.exp(1j * ks[..., 0] * a[:, None]),
+            keel=_sinh_ratio(k[None, :], h - d[:, None], h),
+            wall=_sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h)
+            * self.wall_weights[:, None, :])
+        for value in found.values():
+            value.flags.writeable = False
+        while len(_WAVE_FACTORS) >= WAVE_CACHE_SIZE:
+            _WAVE_FACTORS.pop(next(iter(_WAVE_FACTORS)), None)
+        _WAVE_FACTORS[key] = (weakref.ref(self), found)
+        return found
+
+    def _heave_terms(self, shared, rho):
+        """``a33, b33``, the Froude-Krylov and diffraction integrals of :meth:`coefficients`."""
+        w, s, index = shared["w"], shared["s"], shared["index"]
+        force = _linear(self.force, *index)
+        froude = 2.0 * np.matmul(shared["across"].real, self.froude_krylov_nz_ds[..., None])[
+            ..., 0]
+        bottom = np.einsum("snq,snq->sn", _linear(self.bottom_phi, *index),
+                           shared["bottom"].real)
+        wall = np.einsum("snr,snr->sn", _linear(self.wall_phi, *index), shared["wall"])
+        diffraction = (-2.0 * bottom * shared["keel"]
+                       - 2.0 * s[None, :] * shared["edge"].imag * wall)
+        return rho * force.real, rho * w[None, :] * force.imag, froude, diffraction
+
+    def _lateral_terms(self, shared, rho):
+        """The sway-roll tuple of :meth:`lateral_coefficients`."""
+        w, s, index = shared["w"], shared["s"], shared["index"]
+        force = _linear(self.lateral_force, *index)
         roll_ds = (self.froude_krylov_y * self.froude_krylov_nz_ds
                    - self.froude_krylov_z * self.froude_krylov_ny_ds)
-        froude = 2j * np.stack([np.einsum("sp,snp->sn", self.froude_krylov_ny_ds, odd),
-                                np.einsum("sp,snp->sn", roll_ds, odd)], axis=-1)
-        a, d = self.half_beam_m, self.draft_m
-        yq = self.bottom_y[None, None, :] * a[:, None, None]                  # (s, 1, q)
-        bottom = a[:, None, None] * np.einsum(
-            "snqk,snq,q->snk", _linear(self.lateral_bottom_phi, j0, j1, t),
-            np.sin(ks * yq), self.bottom_weights)
-        wall = np.einsum("snrk,snr,sr->snk", _linear(self.lateral_wall_phi, j0, j1, t),
-                         _sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h),
-                         self.wall_weights)
-        across = (s[None, :] * np.cos(k[None, :] * s[None, :] * a[:, None]))[..., None]
-        diffraction = 2j * (-bottom * _sinh_ratio(k[None, :], h - d[:, None], h)[..., None]
-                            + across * wall)
-        return added, damping, froude, diffraction
+        froude = 2j * np.matmul(shared["across"].imag,
+                                np.stack([self.froude_krylov_ny_ds, roll_ds], axis=-1))
+        bottom = np.matmul(_linear(self.lateral_bottom_phi, *index),
+                           shared["bottom"].imag[..., None])[..., 0]
+        wall = np.matmul(_linear(self.lateral_wall_phi, *index), shared["wall"][..., None])[
+            ..., 0]
+        across = (s[None, :] * shared["edge"].real)[..., None]
+        diffraction = 2j * (-bottom * shared["keel"][..., None] + across * wall)
+        return (rho * force.real, rho * w[None, :, None, None] * force.imag, froude,
+                diffraction)
 
 
 def _linear(table, j0, j1, t):
@@ -609,8 +647,10 @@ def section_table(contour_y, contour_z, depth_m: float, omegas, *,
                         froude_krylov_nz_ds=-(by - ay), froude_krylov_y=0.5 * (ay + by),
                         froude_krylov_z=0.5 * (az + bz), froude_krylov_ny_ds=bz - az,
                         lateral_force=lateral["force"],
-                        lateral_bottom_phi=lateral["bottom_phi"],
-                        lateral_wall_phi=lateral["wall_phi"])
+                        lateral_bottom_phi=np.ascontiguousarray(
+                            np.moveaxis(lateral["bottom_phi"], -1, 2)),
+                        lateral_wall_phi=np.ascontiguousarray(
+                            np.moveaxis(lateral["wall_phi"], -1, 2)))
 
 
 def finite_depth_section_coefficients(contour_y, contour_z, omegas, depth_m: float, *,

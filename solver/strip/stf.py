@@ -525,14 +525,25 @@ def strip_raos_at(hull: StripHull, table, speed_m_s: float, omega, beta, *,
     """:func:`strip_raos` at pairs ``(omega[i], beta[i])`` (flat arrays of one shape);
     ``depth_m`` the depth of the incident waves when deeper than the table's."""
     U = float(speed_m_s)
-    w, beta, k, we, backwards = _encounter(table, U, omega, beta, depth_m, g)
+    waves = _encounter(table, U, omega, beta, depth_m, g)
+    w, beta, k, we, backwards = waves
+    coefficients = table.coefficients(we, k, np.sin(beta), rho=rho)
+    return _heave_pitch(hull, waves, U, coefficients, rho=rho, g=g, mass_kg=mass_kg,
+                        lcg_m=lcg_m, vcg_m=vcg_m, radius_of_gyration_m=radius_of_gyration_m)
+
+
+def _heave_pitch(hull, waves, U, coefficients, *, rho, g, mass_kg, lcg_m, vcg_m,
+                 radius_of_gyration_m):
+    """Heave and pitch of :func:`strip_raos_at` from the table's coefficients at ``waves``
+    (the tuple of :func:`_encounter`)."""
+    w, beta, k, we, backwards = waves
     volume = hull.volume_m3
     mass = rho * volume if mass_kg is None else positive(mass_kg, "mass_kg")
     x_ref = hull.lcb_m if lcg_m is None else finite_number(lcg_m, "lcg_m")
     zg = hull.zb_m if vcg_m is None else finite_number(vcg_m, "vcg_m")
     gyr = 0.25 * hull.length_m if radius_of_gyration_m is None else positive(
         radius_of_gyration_m, "radius_of_gyration_m")
-    a, b, froude, diffraction = table.coefficients(we, k, np.sin(beta), rho=rho)
+    a, b, froude, diffraction = coefficients
     # met backwards (omega_e < 0): the radiation potential at -|omega_e| is the conjugate of
     # that at |omega_e|, a33 and b33 are even in the frequency; STF's formulas then hold with
     # the signed omega_e
@@ -560,6 +571,49 @@ def roll_centre_of_gravity_m(hull: StripHull, gm_m: float) -> float:
     free-surface correction in ``GM``, the virtual centre of gravity)."""
     bm = float(hull.weights_m @ hull.beam_m ** 3) / 12.0 / hull.volume_m3
     return hull.zb_m + bm - float(gm_m)
+
+
+def _about_g(weights, zg: float, sectional):
+    """Sectional sway-roll coefficients (s, n, 2, 2) about the waterline centre, integrated
+    over the length and moved to the centre of gravity: ``(X22, X24, X44)``, each (n,)."""
+    total = np.einsum("s,snjk->njk", weights, sectional)
+    return (total[:, 0, 0], total[:, 0, 1] + zg * total[:, 0, 0],
+            total[:, 1, 1] + 2.0 * zg * total[:, 0, 1] + zg * zg * total[:, 0, 0])
+
+
+def roll_inertia_kg_m2_for(hull: StripHull, table, *, gm_m: float,
+                           roll_natural_frequency: float, rho: float = 1025.0,
+                           g: float = 9.80665, mass_kg: float | None = None) -> float:
+    """The roll inertia of the mass about G that gives the coupled sway-roll natural
+    frequency ``omega_4`` with the strips' added inertia at ``omega_4``::
+
+        I44 = C44 / omega_4^2 - (A44 - A24^2 / (m + A22)),   C44 = rho g V GM,
+
+    (about the G of :func:`roll_centre_of_gravity_m`), at least :data:`ROLL_INERTIA_FLOOR`
+    of ``C44 / omega_4^2``, kg m^2.
+
+    Parameters
+    ----------
+    hull : StripHull
+    table : SectionTable
+        With the lateral radiation.
+    gm_m : float
+        Metacentric height, m.
+    roll_natural_frequency : float
+        ``omega_4``, rad/s.
+    rho, g : float
+        kg/m^3, m/s^2.
+    mass_kg : float, optional
+        Default ``rho V``.
+    """
+    w4 = positive(roll_natural_frequency, "roll_natural_frequency")
+    mass = rho * hull.volume_m3 if mass_kg is None else positive(mass_kg, "mass_kg")
+    zg = roll_centre_of_gravity_m(hull, positive(gm_m, "gm_m"))
+    c44 = rho * g * hull.volume_m3 * float(gm_m)
+    a22, a24, a44 = (float(v[0]) for v in _about_g(
+        hull.weights_m, zg, table.lateral_radiation(np.array([w4]), rho=rho)[0]))
+    return max(c44 / (w4 * w4) - (a44 - a24 * a24 / (mass + a22)),
+               ROLL_INERTIA_FLOOR * c44 / (w4 * w4))
 
 
 def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m: float,
@@ -626,36 +680,35 @@ def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m
     if (roll_natural_frequency is None) == (roll_inertia_kg_m2 is None):
         raise InputError("roll_natural_frequency", "give either the roll natural frequency "
                          "or the roll inertia of the mass")
-    U = float(speed_m_s)
-    w, beta, k, we, backwards = _encounter(table, U, omega, beta, depth_m, g)
+    waves = _encounter(table, float(speed_m_s), omega, beta, depth_m, g)
+    if roll_inertia_kg_m2 is None:
+        inertia = roll_inertia_kg_m2_for(hull, table, gm_m=gm_m,
+                                         roll_natural_frequency=roll_natural_frequency,
+                                         rho=rho, g=g, mass_kg=mass_kg)
+    else:
+        inertia = positive(roll_inertia_kg_m2, "roll_inertia_kg_m2")
+    coefficients = table.lateral_coefficients(waves[3], waves[2], np.sin(waves[1]), rho=rho)
+    return _sway_roll(hull, waves, coefficients, gm_m=gm_m, inertia=inertia,
+                      damping_fraction=damping_fraction, rho=rho, g=g, mass_kg=mass_kg,
+                      lcg_m=lcg_m)
+
+
+def _sway_roll(hull, waves, coefficients, *, gm_m, inertia, damping_fraction, rho, g,
+               mass_kg, lcg_m) -> dict:
+    """Sway and roll of :func:`strip_roll_at` from the table's lateral coefficients at
+    ``waves`` (the tuple of :func:`_encounter`)."""
+    w, beta, k, we, backwards = waves
     mass = rho * hull.volume_m3 if mass_kg is None else positive(mass_kg, "mass_kg")
     x_ref = hull.lcb_m if lcg_m is None else finite_number(lcg_m, "lcg_m")
     zg = roll_centre_of_gravity_m(hull, positive(gm_m, "gm_m"))
     c44 = rho * g * hull.volume_m3 * float(gm_m)
     wx = hull.weights_m
     xi = hull.x_m - x_ref
-
-    def about_g(a):
-        """Sectional (s, n, 2, 2) about the waterline centre -> integrated about G (n, 3)."""
-        total = np.einsum("s,snjk->njk", wx, a)
-        return (total[:, 0, 0], total[:, 0, 1] + zg * total[:, 0, 0],
-                total[:, 1, 1] + 2.0 * zg * total[:, 0, 1] + zg * zg * total[:, 0, 0])
-
-    if roll_inertia_kg_m2 is None:
-        w4 = positive(roll_natural_frequency, "roll_natural_frequency")
-        a4, _, _, _ = table.lateral_coefficients(np.array([w4]), np.zeros(1), np.zeros(1),
-                                                 rho=rho)
-        a22, a24, a44 = (float(v[0]) for v in about_g(a4))
-        inertia = max(c44 / (w4 * w4) - (a44 - a24 * a24 / (mass + a22)),
-                      ROLL_INERTIA_FLOOR * c44 / (w4 * w4))
-    else:
-        inertia = positive(roll_inertia_kg_m2, "roll_inertia_kg_m2")
-
-    a, b, froude, diffraction = table.lateral_coefficients(we, k, np.sin(beta), rho=rho)
+    a, b, froude, diffraction = coefficients
     diffraction = np.where(backwards[None, :, None], diffraction.conj(), diffraction)
     we = np.where(backwards, -we, we)
-    a22, a24, a44 = about_g(a)
-    b22, b24, b44 = about_g(b)
+    a22, a24, a44 = _about_g(wx, zg, a)
+    b22, b24, b44 = _about_g(wx, zg, b)
     critical = 2.0 * np.sqrt((inertia + a44) * c44)
     b44 = np.maximum(b44, float(damping_fraction) * critical)
 
@@ -671,3 +724,49 @@ def strip_roll_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m
     det = z22 * z44 - z24 * z24
     return dict(sway=(z44 * f2 - z24 * f4) / det, roll=(z22 * f4 - z24 * f2) / det,
                 inertia=inertia)
+
+
+def strip_motions_at(hull: StripHull, table, speed_m_s: float, omega, beta, *, gm_m: float,
+                     roll_inertia_kg_m2: float, damping_fraction: float = 0.0,
+                     rho: float = 1025.0, g: float = 9.80665, mass_kg: float | None = None,
+                     lcg_m: float | None = None, vcg_m: float | None = None,
+                     radius_of_gyration_m: float | None = None,
+                     depth_m: float | None = None) -> dict:
+    """Heave, pitch (:func:`strip_raos_at`) and sway-roll (:func:`strip_roll_at`) at pairs
+    ``(omega[i], beta[i])`` with one evaluation of the section table.
+
+    Parameters
+    ----------
+    hull, table, speed_m_s, omega, beta
+        As :func:`strip_roll_at`.
+    gm_m, roll_inertia_kg_m2, damping_fraction
+        As :func:`strip_roll_at` (m, kg m^2, -).
+    rho, g, mass_kg, lcg_m, vcg_m, radius_of_gyration_m, depth_m
+        As :func:`strip_raos_at`.
+
+    Returns
+    -------
+    dict
+        ``heave`` (m/m), ``pitch`` (rad/m), ``roll`` (rad/m), ``sway`` (m/m), complex (in
+        head and following seas alone, ``sin(beta) = 0``, sway and roll are zero, not
+        computed).
+    """
+    U = float(speed_m_s)
+    waves = _encounter(table, U, omega, beta, depth_m, g)
+    heading_sin = np.sin(waves[1])
+    if np.all(np.abs(heading_sin) < 1e-12):     # head and following seas: no lateral force
+        vertical = table.coefficients(waves[3], waves[2], heading_sin, rho=rho)
+        heave, pitch = _heave_pitch(hull, waves, U, vertical, rho=rho, g=g, mass_kg=mass_kg,
+                                    lcg_m=lcg_m, vcg_m=vcg_m,
+                                    radius_of_gyration_m=radius_of_gyration_m)
+        zero = np.zeros(heave.shape, dtype=complex)
+        return dict(heave=heave, pitch=pitch, roll=zero, sway=zero.copy())
+    vertical, lateral = table.all_coefficients(waves[3], waves[2], heading_sin, rho=rho)
+    heave, pitch = _heave_pitch(hull, waves, U, vertical, rho=rho, g=g, mass_kg=mass_kg,
+                                lcg_m=lcg_m, vcg_m=vcg_m,
+                                radius_of_gyration_m=radius_of_gyration_m)
+    out = _sway_roll(hull, waves, lateral, gm_m=gm_m,
+                     inertia=positive(roll_inertia_kg_m2, "roll_inertia_kg_m2"),
+                     damping_fraction=damping_fraction, rho=rho, g=g, mass_kg=mass_kg,
+                     lcg_m=lcg_m)
+    return dict(heave=heave, pitch=pitch, roll=out["roll"], sway=out["sway"])
