@@ -223,10 +223,11 @@ def test_strip_theory_keel_motion_against_capytaine(case):
     ============  =====  =========================  =========================
 
     Bow and stern within -5 % / +14 % in every case (the closed form: -40 %); the bilges
-    within -13 % / +8 % in every heading (with the closed-form roll: -39 % / +34 %), the
-    10 % of the issue met except at the port bilge in bow-quartering seas of Tp 10 s
-    (-12.4 %: the strip roll there is 15-25 % below the 3-D one near resonance, lambda/L
-    0.85-1.4, while in beam seas it is 5 % above).  The mass roll inertia the strips infer
+    within -13 % / +8 % in every heading (with the closed-form roll: -39 % / +34 %).  The
+    10 % of the issue is met except at the stern at Tp 10 s in head and bow-quartering seas
+    (+13 %, heave and pitch) and at the port bilge in bow-quartering seas of Tp 10 s
+    (-12.4 %: the strip roll there is 11-25 % below the 3-D one around resonance, lambda/L
+    1.4-0.7, while in beam seas it is 4-9 % above).  The mass roll inertia the strips infer
     from the 3-D roll period is that of a radius 0.32 B (the 3-D mass: 0.35 B): the
     rectangles' roll added inertia is that much too large (``docs/seakeeping.md``).
     """

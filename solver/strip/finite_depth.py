@@ -210,8 +210,13 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
         ``wall_weights`` (s, r): the Gauss weights (m) over ``0..a`` and ``g..h``.
     """
     a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
+    return _heave_solution(a, d, h, w, N, _modes(a, d, h, w, gravity, N))
+
+
+def _heave_solution(a, d, h, w, N, modes) -> dict:
+    """:func:`rectangle_heave` on checked inputs and the :func:`_modes` of them."""
     s_count = a.size
-    gap, k0, kappa, n_idx, lam, coupling, norm, eps = _modes(a, d, h, w, gravity, N)
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = modes
     gap_integral = np.sin(kappa[None] * gap[:, None, None]) / kappa[None]   # (s, n, m)
     A_ = a[:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -297,8 +302,13 @@ def rectangle_sway_roll(half_beam_m, draft_m, depth_m: float, omegas, *,
         port half of the contour, as :func:`rectangle_heave`.
     """
     a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
+    return _sway_roll_solution(a, d, h, w, N, _modes(a, d, h, w, gravity, N))
+
+
+def _sway_roll_solution(a, d, h, w, N, modes) -> dict:
+    """:func:`rectangle_sway_roll` on checked inputs and the :func:`_modes` of them."""
     s_count = a.size
-    gap, k0, kappa, n_idx, lam, coupling, norm, eps = _modes(a, d, h, w, gravity, N)
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = modes
     A_ = a[:, None]
     G_ = gap[:, None, None]
     K = kappa[None]                                               # (1, n, m)
@@ -637,8 +647,10 @@ def section_table(contour_y, contour_z, depth_m: float, omegas, *,
     d = np.minimum(area / beam, -z.min(axis=1))   # a bulbous section: as deep as it is
     a = 0.5 * area / d
     modes = default_modes(h, a) if n_modes is None else int(n_modes)
-    rad = rectangle_heave(a, d, h, w, gravity=gravity, n_modes=modes)
-    lateral = rectangle_sway_roll(a, d, h, w, gravity=gravity, n_modes=modes)
+    a, d, h, w, N = _rectangles(a, d, h, w, gravity, modes)
+    shared = _modes(a, d, h, w, gravity, N)
+    rad = _heave_solution(a, d, h, w, N, shared)
+    lateral = _sway_roll_solution(a, d, h, w, N, shared)
     ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
     return SectionTable(depth_m=h, omega=w, half_beam_m=a, draft_m=d, force=rad["force"],
                         bottom_phi=rad["bottom_phi"], wall_phi=rad["wall_phi"],
