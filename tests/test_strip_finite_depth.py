@@ -346,3 +346,16 @@ def test_the_kept_wave_factors_give_the_same_coefficients():
             np.testing.assert_array_equal(x, y)
     np.testing.assert_allclose(other[1][2], -first[1][2], rtol=1e-12)   # lateral F-K odd
     assert s.flags.writeable
+
+
+def test_roll_in_following_seas_outrunning_the_waves_is_finite():
+    """Negative encounter frequencies (the conjugate potentials) give a finite, bounded roll
+    (at most a few times the wave slope with 10 % of critical damping)."""
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.02, 4.4, 48))
+    w = np.linspace(0.3, 3.0, 30)
+    out = strip_roll_at(hull, table, 8.0, np.repeat(w, 2), np.tile([0.3, 0.8], 30), gm_m=1.0,
+                        roll_natural_frequency=0.6, damping_fraction=0.1, lcg_m=50.0)
+    k = np.repeat(wavenumber(w, 10.0), 2)
+    assert np.isfinite(out["roll"]).all()
+    assert np.all(np.abs(out["roll"]) < 5.0 * k)
