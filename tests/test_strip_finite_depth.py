@@ -359,3 +359,20 @@ def test_roll_in_following_seas_outrunning_the_waves_is_finite():
     k = np.repeat(wavenumber(w, 10.0), 2)
     assert np.isfinite(out["roll"]).all()
     assert np.all(np.abs(out["roll"]) < 5.0 * k)
+
+
+def test_a_roll_period_shorter_than_the_added_inertia_allows_is_warned():
+    """A roll radius (with the added inertia) below what the strips' added inertia alone
+    gives leaves no inertia for the ship: it is floored and the check says so; a usual
+    radius gives no such warning."""
+    from solver.seakeeping import MotionShip
+    from solver.seakeeping.strip_theory import StripTheoryRaos
+
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    table = section_table(hull.contour_y, hull.contour_z, 10.0, np.geomspace(0.05, 4.4, 24))
+    short = MotionShip(100.0, 10.0, 6.25, 0.56, 0.8, roll_radius_m=0.5)
+    usual = MotionShip(100.0, 10.0, 6.25, 0.56, 0.8, roll_radius_m=4.0)
+    assert any("strip-theory roll" in w for w in
+               StripTheoryRaos(short, hull, table, 0.0).validity_warnings(0.0))
+    assert not any("strip-theory roll" in w for w in
+                   StripTheoryRaos(usual, hull, table, 0.0).validity_warnings(0.0))
