@@ -1,31 +1,53 @@
-"""Heave and pitch by strip theory in finite depth, roll by the closed form: the fast RAOs.
+"""Heave, pitch and roll by strip theory in finite depth: the fast RAOs.
 
-:class:`StripTheoryRaos` gives :func:`solver.seakeeping.keel_motion` the heave and pitch of
-Salvesen, Tuck & Faltinsen's (1970) strip theory with each section's coefficients in the
-water depth (:mod:`solver.strip.finite_depth`: the rectangle of the section's beam and area,
-solved exactly by matched eigenfunctions), at every wave frequency and direction of the sea
-state, and the roll of Jensen, Mansour & Olsen (2004) (:mod:`solver.seakeeping.closed_form`).
-In shallow water this removes the two faults of the closed form in head and quartering seas
-(the box without taper, the deep-water added mass): see ``docs/seakeeping.md`` for the
-comparison with a 3-D panel code.  The section table is built once per hull and depth and
-serves every speed and heading.
+:class:`StripTheoryRaos` gives :func:`solver.seakeeping.keel_motion` the heave and pitch and
+the coupled sway-roll (yaw held, a ship holding its course) of Salvesen, Tuck & Faltinsen's
+(1970) strip theory with each section's coefficients in the water depth
+(:mod:`solver.strip.finite_depth`: the rectangle of the section's beam and area, heave, sway
+and roll solved exactly by matched eigenfunctions), at every wave frequency and direction
+of the sea state.  In shallow water this removes the faults of the closed form of Jensen,
+Mansour & Olsen (2004) in head and quartering seas (the box without taper, the deep-water
+added mass) and its roll's heave-roll phase in oblique seas: see ``docs/seakeeping.md``
+for the comparison with a 3-D panel code.  The section table is built once per hull and
+depth and serves every speed and heading; a table without the sway-roll radiation falls
+back to the closed-form roll.
+
+Roll: the ship's particulars (:class:`MotionShip`) give the roll natural frequency
+``sqrt(g GM) / r44`` (``r44`` the radius of gyration with the added inertia, as for the
+closed form); the strips set the roll inertia of the mass to give it with their own added
+inertia (:func:`solver.strip.stf.strip_roll_at`), and the centre of gravity the one ``GM``
+implies on the strips.  Viscous roll damping: the total raised to
+``ship.roll_damping_fraction`` of critical where the radiation damping is less (the
+closed form's rule).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from solver.constants import GRAVITY_M_S2, SEAWATER_DENSITY_KG_M3
 from solver.seakeeping.closed_form import MotionShip, Raos, closed_form_raos, validity_warnings
 from solver.strip.finite_depth import MAX_NU_H, SectionTable, section_table
-from solver.strip.stf import StripHull, strip_raos_at
+from solver.strip.stf import (
+    ROLL_INERTIA_FLOOR,
+    StripHull,
+    roll_inertia_kg_m2_for,
+    strip_motions_at,
+    strip_raos_at,
+)
 
-SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28; "
-          "sections as rectangles by eigenfunction matching, Mei & Black 1969); roll "
-          "by Jensen, Mansour & Olsen 2004")
+SOURCE = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, eqs 22-28: "
+          "heave, pitch and sway-roll, yaw held; sections as rectangles by eigenfunction "
+          "matching, Mei & Black 1969); viscous roll damping raised to a fraction of "
+          "critical")
+
+SOURCE_CLOSED_FORM_ROLL = ("strip theory in finite depth (Salvesen, Tuck & Faltinsen 1970, "
+                           "eqs 22-28; sections as rectangles by eigenfunction matching, Mei "
+                           "& Black 1969); roll by Jensen, Mansour & Olsen 2004")
 
 COARSE_FREQUENCIES = 40
 """Frequencies at which heave and pitch are solved for a sea state's grid (interpolated)."""
@@ -118,10 +140,22 @@ class StripTheoryRaos:
         """Every frequency (computed, not tabulated)."""
         return 0.0, math.inf
 
+    def __post_init__(self):
+        if not self.table.has_lateral:
+            object.__setattr__(self, "source", SOURCE_CLOSED_FORM_ROLL)
+
     def validity_warnings(self, speed_m_s: float) -> list[str]:
-        """Where strip theory or the closed-form roll leaves its range (plain words)."""
+        """Where strip theory (or the closed-form roll) leaves its range (plain words)."""
         ship = self.ship
-        out = [w for w in validity_warnings(ship, speed_m_s, None) if "roll" in w]
+        if self.table.has_lateral:
+            out = []
+            if self._roll_inertia_floored:
+                out.append(f"strip-theory roll: the roll period of r44 = "
+                           f"{ship.roll_radius:.2f} m is shorter than the sections' added "
+                           "inertia allows; the ship's own roll inertia was raised to 0.2 of "
+                           "the total (give the roll radius with the added inertia)")
+        else:
+            out = [w for w in validity_warnings(ship, speed_m_s, None) if "roll" in w]
         fn = speed_m_s / math.sqrt(self.gravity * ship.lpp_m)
         if fn > 0.4:
             out.append(f"strip-theory motions: Froude number {fn:.2f} above 0.4, beyond "
@@ -149,27 +183,54 @@ class StripTheoryRaos:
         if shared:
             grid = np.geomspace(column[0, 0], column[-1, 0], COARSE_FREQUENCIES)
             coarse_w, coarse_b = np.meshgrid(grid, beta[0], indexing="ij")
-            heave_c, pitch_c = self._heave_pitch(coarse_w.ravel(), coarse_b.ravel())
-            heave_c = heave_c.reshape(coarse_w.shape)
-            pitch_c = pitch_c.reshape(coarse_w.shape)
+            coarse = self._motions(coarse_w.ravel(), coarse_b.ravel())
             j1 = np.clip(np.searchsorted(grid, column[:, 0]), 1, grid.size - 1)
             j0 = j1 - 1
             t = ((column[:, 0] - grid[j0]) / (grid[j1] - grid[j0]))[:, None]
-            heave = (1.0 - t) * heave_c[j0] + t * heave_c[j1]
-            pitch = (1.0 - t) * pitch_c[j0] + t * pitch_c[j1]
+            heave, pitch, roll = (None if c is None else (1.0 - t) * c.reshape(
+                coarse_w.shape)[j0] + t * c.reshape(coarse_w.shape)[j1] for c in coarse)
         else:
-            heave, pitch = self._heave_pitch(w.ravel(), beta.ravel())
-            heave, pitch = heave.reshape(w.shape), pitch.reshape(w.shape)
-        roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self._depth,
-                                self.gravity).roll
+            heave, pitch, roll = (None if c is None else c.reshape(w.shape)
+                                  for c in self._motions(w.ravel(), beta.ravel()))
+        if roll is None:
+            roll = closed_form_raos(self.ship, w, beta, self.speed_m_s, self._depth,
+                                    self.gravity).roll
         return Raos(omega=w, beta=beta, omega_e=np.asarray(omega_e, dtype=float),
                     heave=heave, pitch=pitch, roll=roll, x_ref_m=self.ship.x_ref_m)
 
-    def _heave_pitch(self, omega, beta):
-        return strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
-                             rho=self.rho, g=self.gravity, lcg_m=self.ship.x_ref_m,
-                             vcg_m=self.vcg_m, radius_of_gyration_m=self.ship.pitch_radius,
-                             depth_m=self._depth)
+    def _motions(self, omega, beta):
+        """Heave, pitch and the strip roll (None for a table without the sway-roll
+        radiation) at pairs ``(omega, beta)``."""
+        ship = self.ship
+        common = dict(rho=self.rho, g=self.gravity, lcg_m=ship.x_ref_m, depth_m=self._depth)
+        vertical = dict(vcg_m=self.vcg_m, radius_of_gyration_m=ship.pitch_radius)
+        if not self.table.has_lateral:
+            return (*strip_raos_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                                   **common, **vertical), None)
+        out = strip_motions_at(self.hull, self.table, self.speed_m_s, omega, beta,
+                               gm_m=ship.gm_m, roll_inertia_kg_m2=self._roll_inertia,
+                               damping_fraction=ship.roll_damping_fraction, **common,
+                               **vertical)
+        return out["heave"], out["pitch"], out["roll"]
+
+    @cached_property
+    def _roll_inertia(self) -> float:
+        """The roll inertia of the mass that gives the ship's roll period on these strips."""
+        return roll_inertia_kg_m2_for(self.hull, self.table, gm_m=self.ship.gm_m,
+                                      roll_natural_frequency=self._roll_frequency, rho=self.rho,
+                                      g=self.gravity)
+
+    @property
+    def _roll_frequency(self) -> float:
+        """``sqrt(g GM) / r44``, rad/s."""
+        return math.sqrt(self.gravity * self.ship.gm_m) / self.ship.roll_radius
+
+    @property
+    def _roll_inertia_floored(self) -> bool:
+        """Whether :func:`strip_roll_at` floored the mass roll inertia for this roll period."""
+        c44 = self.rho * self.gravity * self.hull.volume_m3 * self.ship.gm_m
+        return self._roll_inertia <= ROLL_INERTIA_FLOOR * c44 / self._roll_frequency ** 2 * (
+            1.0 + 1e-12)
 
     @property
     def _depth(self) -> float:

@@ -1,4 +1,5 @@
-"""Heave of ship sections in water of finite depth: the rectangle by eigenfunction matching.
+"""Heave, sway and roll of ship sections in water of finite depth: the rectangle by
+eigenfunction matching.
 
 In shallow water (``h/T`` below about 3) a section's heave added mass grows with the squeeze
 of the flow through the gap under the keel and its damping falls; deep-water coefficients
@@ -41,6 +42,27 @@ int_0^h cosh^2(k_0 u) du``; the two are compared in the tests.  The series conve
 algebraically (the corners); ``n_modes = 40`` keeps ``a33`` within about 0.3 % of the
 converged value for ship sections (tests).
 
+Sway and roll (:func:`rectangle_sway_roll`)
+--------------------------------------------
+The antisymmetric problems -- unit sway, and unit roll about the centre of the waterline
+(port up) -- by the same matching: the potential is odd in ``y``; outside the same modes
+with ``sign(y)``, under the section ``C_0 y/a + sum C_n sinh(lambda_n y)/sinh(lambda_n a)
+cos(lambda_n u)`` plus, for roll, the particular solution ``y u^2/(2g) - y^3/(6g)`` of the
+moving bottom; the walls' velocity (``1``; ``-z``) enters the flux condition.  ``a22, a24 =
+a42, a44`` and ``b22, b24, b44`` per unit length from the pressure on walls and bottom,
+every integral in closed form; the radiated energy gives the damping independently.
+
+The rectangle is a rough form for roll: its sharp bilge raises the roll added inertia and
+changes the roll radiation damping against a rounded bilge (measured in deep water with
+Frank's close-fit on the real sections, :func:`solver.strip.sections.
+section_sway_roll_coefficients`: ``docs/seakeeping.md``).  It is kept because in shallow
+water no other form is solved exactly here, the added inertia is absorbed by the roll
+period the ship is given (the roll inertia of the mass is inferred with it,
+:func:`solver.strip.stf.strip_roll_at`), the radiation damping is small beside the viscous
+one, and the Froude-Krylov moment is taken on the real contour; of the rectangles tried
+against a 3-D solution (equal area and beam; equal area and keel depth; between the two),
+equal area and beam was the closest.
+
 Wave excitation (for :func:`solver.strip.strip_theory_motions`)
 ----------------------------------------------------------------
 With the incident wave ``zeta exp(i k (x cos beta + y sin beta))`` in depth ``h``, the
@@ -57,6 +79,7 @@ finite-depth decay of the incident pressure and velocities (the deep-water ``exp
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,6 +92,12 @@ from solver.validation import finite_vector, positive
 
 DEFAULT_MODES = 40
 """Modes in each region (the tests show the convergence)."""
+
+WAVE_CACHE_SIZE = 4
+"""Sets of incident-wave factors on a table's contours kept (the last few; the searches over
+speed meet the same waves on the same table again)."""
+
+_WAVE_FACTORS: dict = {}
 
 MAX_NU_H = 300.0
 """Largest ``omega^2 h / g`` taken (``cosh k_0 h`` stays far from overflow)."""
@@ -97,11 +126,59 @@ def _gap_coupling(kappa, lam, gap):
     return np.where(degenerate, limit, value)
 
 
+def _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes):
+    """Checked inputs of the rectangle solvers: ``a, d, h, omega, N``."""
+    a = finite_vector(half_beam_m, "half_beam_m")
+    d = finite_vector(draft_m, "draft_m", size=a.size)
+    h = positive(depth_m, "depth_m")
+    w = finite_vector(omegas, "omegas")
+    if np.any(a <= 0.0) or np.any(d <= 0.0):
+        raise InputError("half_beam_m", "rectangles need a positive half-beam and draft")
+    if np.any(d >= h):
+        raise InputError("draft_m", f"a section reaches the bottom (draft >= depth {h:g} m)")
+    if w.size == 0 or np.any(w <= 0.0):
+        raise InputError("omegas", "must be positive frequencies")
+    N = int(n_modes)
+    if N < 1:
+        raise InputError("n_modes", "must be at least 1")
+    if float(w.max()) ** 2 / gravity * h > MAX_NU_H:
+        raise InputError("omegas", f"omega^2 h / g above {MAX_NU_H:g}: the water is deep for "
+                         "these waves (use the deep-water sections)")
+    return a, d, h, w, N
+
+
+def _modes(a, d, h, w, gravity, N):
+    """The modes of both regions and their couplings, shared by heave and sway-roll.
+
+    Returns ``gap`` (s,), ``k0`` (n,), ``kappa`` (n, N+1) (``kappa_0 = -i k_0``), ``n_idx``
+    (N+1,), ``lam`` (s, N+1), the coupling ``I_mn`` (s, n, m, n') of :func:`_gap_coupling`,
+    the norms ``N_m = int_0^h cos^2(kappa_m u) du`` (n, m) and ``eps_n`` (1 for ``n = 0``,
+    else 1/2).
+    """
+    gap = h - d
+    nu = w * w / gravity
+    k0 = wavenumber(w, h, gravity)
+    kappa = np.empty((w.size, N + 1), dtype=complex)
+    kappa[:, 0] = -1j * k0
+    kappa[:, 1:] = evanescent_wavenumbers(nu, h, N)
+    n_idx = np.arange(N + 1)
+    lam = n_idx[None, :] * math.pi / gap[:, None]
+    coupling = _gap_coupling(kappa, lam, gap)
+    norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))
+    eps = np.where(n_idx == 0, 1.0, 0.5)
+    return gap, k0, kappa, n_idx, lam, coupling, norm, eps
+
+
 def _ratio_cosh(lam, y, a):
     """``cosh(lam y) / cosh(lam a)`` for ``|y| <= a`` without overflow."""
     ay = np.abs(y)
     return np.exp(lam * (ay - a)) * (1.0 + np.exp(-2.0 * lam * ay)) / (
         1.0 + np.exp(-2.0 * lam * a))
+
+
+def _ratio_sinh(lam, y, a):
+    """``sinh(lam y) / sinh(lam a)`` for ``0 <= y <= a``, ``lam > 0``, without overflow."""
+    return np.exp(lam * (y - a)) * (-np.expm1(-2.0 * lam * y)) / (-np.expm1(-2.0 * lam * a))
 
 
 def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
@@ -132,36 +209,15 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
         points ``u = z + h`` on the wall and the potential there; ``bottom_weights`` (q,),
         ``wall_weights`` (s, r): the Gauss weights (m) over ``0..a`` and ``g..h``.
     """
-    a = finite_vector(half_beam_m, "half_beam_m")
-    d = finite_vector(draft_m, "draft_m", size=a.size)
-    h = positive(depth_m, "depth_m")
-    w = finite_vector(omegas, "omegas")
-    if np.any(a <= 0.0) or np.any(d <= 0.0):
-        raise InputError("half_beam_m", "rectangles need a positive half-beam and draft")
-    if np.any(d >= h):
-        raise InputError("draft_m", f"a section reaches the bottom (draft >= depth {h:g} m)")
-    if w.size == 0 or np.any(w <= 0.0):
-        raise InputError("omegas", "must be positive frequencies")
-    N = int(n_modes)
-    if N < 1:
-        raise InputError("n_modes", "must be at least 1")
-    if float(w.max()) ** 2 / gravity * h > MAX_NU_H:
-        raise InputError("omegas", f"omega^2 h / g above {MAX_NU_H:g}: the water is deep for "
-                         "these waves (use the deep-water sections)")
-    s_count = a.size
-    gap = h - d                                                   # (s,)
-    nu = w * w / gravity                                          # (n,)
-    k0 = wavenumber(w, h, gravity)                                # (n,)
-    kappa = np.empty((w.size, N + 1), dtype=complex)
-    kappa[:, 0] = -1j * k0
-    kappa[:, 1:] = evanescent_wavenumbers(nu, h, N)
-    n_idx = np.arange(N + 1)
-    lam = n_idx[None, :] * math.pi / gap[:, None]                 # (s, N+1)
+    a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
+    return _heave_solution(a, d, h, w, N, _modes(a, d, h, w, gravity, N))
 
-    coupling = _gap_coupling(kappa, lam, gap)                     # I_mn, (s, n, m, n')
-    norm = 0.5 * h * (1.0 + np.sin(2.0 * kappa * h) / (2.0 * kappa * h))     # (n, m)
+
+def _heave_solution(a, d, h, w, N, modes) -> dict:
+    """:func:`rectangle_heave` on checked inputs and the :func:`_modes` of them."""
+    s_count = a.size
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = modes
     gap_integral = np.sin(kappa[None] * gap[:, None, None]) / kappa[None]   # (s, n, m)
-    eps = np.where(n_idx == 0, 1.0, 0.5)
     A_ = a[:, None]
     with np.errstate(divide="ignore", invalid="ignore"):
         particular = np.where(n_idx[None, :] == 0,
@@ -208,6 +264,113 @@ def rectangle_heave(half_beam_m, draft_m, depth_m: float, omegas, *,
                 wall_weights=0.5 * ww[None, :] * d[:, None])
 
 
+def rectangle_sway_roll(half_beam_m, draft_m, depth_m: float, omegas, *,
+                        gravity: float = GRAVITY_M_S2, n_modes: int = DEFAULT_MODES) -> dict:
+    """Sway and roll radiation of rectangles in finite depth by matched eigenfunctions.
+
+    The antisymmetric problems of the module notes: unit sway velocity (``phi_y = 1`` on the
+    walls, ``phi_z = 0`` on the bottom) and unit roll velocity about the centre of the
+    waterline ``(0, 0)``, port up (``phi_y = -z`` on the walls, ``phi_z = y`` on the
+    bottom).  The potential is odd in ``y``; outside the modes of heave with ``sign(y)``,
+    under the section (``0 < u < g``)::
+
+        phi_2 = phi_p + C_0 y/a + sum_{n>=1} C_n sinh(lambda_n y)/sinh(lambda_n a)
+                cos(lambda_n u),    phi_p = 0 (sway),  y u^2/(2 g) - y^3/(6 g) (roll).
+
+    Continuity of potential (on ``cos(lambda_n u)``) and of the horizontal velocity (on
+    ``cos(kappa_m u)``, with the wall's velocity on ``g < u < h``) at ``y = a``, every
+    integral in closed form.  With the normals ``N`` out of the body and ``N_4 = y N_z -
+    z N_y``::
+
+        P_jk = -oint phi_k N_j ds,   a_jk = rho Re P_jk,   b_jk = rho omega Im P_jk,
+
+    (``j, k`` = sway 2, roll 4) and, from the radiated waves alone, ``b_jk = 2 rho omega
+    k_0 N_0 Re(A_0^(j) conj A_0^(k))``, ``N_0 = int_0^h cosh^2 k_0 u du``.
+
+    Parameters
+    ----------
+    half_beam_m, draft_m, depth_m, omegas, gravity, n_modes
+        As :func:`rectangle_heave` (m, m, m, rad/s, m/s^2).
+
+    Returns
+    -------
+    dict
+        ``force`` (s, n, 2, 2) complex: ``P_jk``, rows ``j`` and columns ``k`` (sway,
+        roll), m^2, m^3, m^4; ``energy`` (s, n, 2, 2): the radiated-wave ``b_jk / rho``;
+        ``bottom_y`` (q,), ``bottom_phi`` (s, n, q, 2), ``wall_u`` (s, r), ``wall_phi`` (s,
+        n, r, 2), ``bottom_weights``, ``wall_weights``: the potentials of both modes on the
+        port half of the contour, as :func:`rectangle_heave`.
+    """
+    a, d, h, w, N = _rectangles(half_beam_m, draft_m, depth_m, omegas, gravity, n_modes)
+    return _sway_roll_solution(a, d, h, w, N, _modes(a, d, h, w, gravity, N))
+
+
+def _sway_roll_solution(a, d, h, w, N, modes) -> dict:
+    """:func:`rectangle_sway_roll` on checked inputs and the :func:`_modes` of them."""
+    s_count = a.size
+    gap, k0, kappa, n_idx, lam, coupling, norm, eps = modes
+    A_ = a[:, None]
+    G_ = gap[:, None, None]
+    K = kappa[None]                                               # (1, n, m)
+    sin_g, cos_g = np.sin(K * G_), np.cos(K * G_)
+    sin_h, cos_h = np.sin(kappa * h)[None], np.cos(kappa * h)[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        safe_lam = np.where(lam == 0.0, 1.0, lam)
+        slope = np.where(n_idx[None, :] == 0, 1.0 / A_, lam / np.tanh(lam * A_))
+        roll_potential = np.where(n_idx[None, :] == 0, A_ * (gap[:, None] ** 2 - A_ ** 2) / 6.0,
+                                  A_ * (-1.0) ** n_idx[None, :] / safe_lam ** 2)
+    wall0 = (sin_h - sin_g) / K                                   # int_g^h cos(kappa u) du
+    wall1 = (d[:, None, None] * sin_g - (cos_g - cos_h) / K) / K  # int_g^h (u - h) cos du
+    u2 = (G_ ** 2 * sin_g / K + 2.0 * G_ * cos_g / K ** 2 - 2.0 * sin_g / K ** 3)
+    roll_velocity = (u2 - a[:, None, None] ** 2 * sin_g / K) / (2.0 * G_) - wall1
+
+    size = 2 * (N + 1)
+    system = np.zeros((s_count, w.size, size, size), dtype=complex)
+    rhs = np.zeros((s_count, w.size, size, 2), dtype=complex)
+    # potential continuity, rows n: sum_m A_m I_mn - eps_n g C_n = int_0^g phi_p cos
+    system[:, :, :N + 1, :N + 1] = np.swapaxes(coupling, -1, -2)
+    system[:, :, :N + 1, N + 1:] = -(eps[None, :] * gap[:, None])[:, None, :, None] * np.eye(
+        N + 1)[None, None]
+    rhs[:, :, :N + 1, 1] = roll_potential[:, None, :]
+    # velocity, rows m: -kappa_m N_m A_m - sum_n C_n s_n I_mn = int (phi_p)_y cos + wall
+    system[:, :, N + 1:, :N + 1] = (-kappa * norm)[None, :, :, None] * np.eye(N + 1)[None, None]
+    system[:, :, N + 1:, N + 1:] = -coupling * slope[:, None, None, :]
+    rhs[:, :, N + 1:, 0] = wall0
+    rhs[:, :, N + 1:, 1] = roll_velocity
+    sol = np.linalg.solve(system, rhs)
+    A_m, C_n = sol[:, :, :N + 1], sol[:, :, N + 1:]              # (s, n, N+1, 2)
+
+    sign = (-1.0) ** n_idx
+    with np.errstate(divide="ignore", invalid="ignore"):
+        moment_mode = np.where(n_idx[None, :] == 0, A_ ** 2 / 3.0,
+                               sign * (A_ / (safe_lam * np.tanh(lam * A_)) - 1.0 / safe_lam ** 2))
+    bottom_moment = np.einsum("snjk,sj->snk", C_n, moment_mode)  # int_0^a y phi dy
+    bottom_moment[..., 1] += (a ** 3 * gap / 6.0 - a ** 5 / (30.0 * gap))[:, None]
+    force = np.empty((s_count, w.size, 2, 2), dtype=complex)
+    force[:, :, 0, :] = -2.0 * np.einsum("snmk,snm->snk", A_m, wall0)
+    force[:, :, 1, :] = 2.0 * (np.einsum("snmk,snm->snk", A_m, wall1) + bottom_moment)
+    norm0 = 0.5 * h * (1.0 + np.sinh(2.0 * k0 * h) / (2.0 * k0 * h))
+    far = A_m[:, :, 0, :]
+    energy = (2.0 * w * k0 * norm0)[None, :, None, None] * (
+        far[..., :, None] * far[..., None, :].conj()).real
+
+    t, wt = np.polynomial.legendre.leggauss(_BOTTOM_POINTS)
+    yb = 0.5 * (t + 1.0)
+    ratio = _ratio_sinh(lam[:, 1:, None], yb[None, None, :] * A_[:, :, None], A_[:, :, None])
+    bottom_phi = (yb[None, None, :, None] * C_n[:, :, None, 0, :]
+                  + np.einsum("snjk,sjq->snqk", C_n[:, :, 1:] * sign[1:, None], ratio))
+    y_abs = yb[None, :] * A_
+    bottom_phi[..., 1] += (y_abs * gap[:, None] / 2.0 - y_abs ** 3 / (6.0 * gap[:, None]))[
+        :, None, :]
+    tw, ww = np.polynomial.legendre.leggauss(_WALL_POINTS)
+    wall_u = gap[:, None] + 0.5 * (tw + 1.0)[None, :] * d[:, None]
+    wall_phi = np.einsum("snmk,snmr->snrk", A_m,
+                         np.cos(kappa[None, :, :, None] * wall_u[:, None, None, :]))
+    return dict(force=force, energy=energy, bottom_y=yb, bottom_phi=bottom_phi,
+                bottom_weights=0.5 * wt, wall_u=wall_u, wall_phi=wall_phi,
+                wall_weights=0.5 * ww[None, :] * d[:, None])
+
+
 @dataclass(frozen=True, eq=False)
 class SectionTable:
     """The heave radiation of a hull's sections in one depth, tabulated over frequency.
@@ -233,6 +396,14 @@ class SectionTable:
     wall_u, wall_weights : ndarray, shape (s, r)
     froude_krylov_nz_ds, froude_krylov_y, froude_krylov_z : ndarray, shape (s, p)
         ``n_z ds`` and the midpoints of the real contours' segments (one side), m.
+    froude_krylov_ny_ds : ndarray, shape (s, p), optional
+        ``n_y ds`` of the same segments, m (the lateral Froude-Krylov force).
+    lateral_force : ndarray of complex, shape (s, g, 2, 2), optional
+        ``P_jk`` of :func:`rectangle_sway_roll` (sway, roll about the waterline centre).
+    lateral_bottom_phi : ndarray of complex, shape (s, g, 2, q), optional
+    lateral_wall_phi : ndarray of complex, shape (s, g, 2, r), optional
+        The sway and roll potentials on the bottom and wall points; without these three
+        (a table of heave only) :meth:`lateral_coefficients` is not available.
     """
 
     depth_m: float
@@ -249,6 +420,15 @@ class SectionTable:
     froude_krylov_nz_ds: np.ndarray
     froude_krylov_y: np.ndarray
     froude_krylov_z: np.ndarray
+    froude_krylov_ny_ds: np.ndarray | None = None
+    lateral_force: np.ndarray | None = None
+    lateral_bottom_phi: np.ndarray | None = None
+    lateral_wall_phi: np.ndarray | None = None
+
+    @property
+    def has_lateral(self) -> bool:
+        """Whether the table carries the sway-roll radiation (:meth:`lateral_coefficients`)."""
+        return self.lateral_force is not None
 
     def _interpolate(self, omega):
         """Indices and weights of ``omega`` (any shape) in the table's frequency grid."""
@@ -277,33 +457,127 @@ class SectionTable:
             ``a33`` (kg/m), ``b33`` (kg/(m s)), the Froude-Krylov integral (m) and the
             diffraction integral (m^2) of the module notes.
         """
+        return self._heave_terms(self._shared(omega, wavenumber_rad_m, heading_sin), rho)
+
+
+    def lateral_radiation(self, omega, *, rho: float = SEAWATER_DENSITY_KG_M3):
+        """Sway-roll added mass and damping ``a_jk``, ``b_jk`` at frequencies ``omega``
+        (rad/s), shape (s, n, 2, 2): kg/m, kg, kg m (and per second); roll about the centre
+        of the waterline."""
+        if not self.has_lateral:
+            raise InputError("table", "this section table has no sway-roll radiation")
         w = np.asarray(omega, dtype=float)
+        force = _linear(self.lateral_force, *self._interpolate(w))
+        return rho * force.real, rho * w[None, :, None, None] * force.imag
+
+    def lateral_coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
+                             rho: float = SEAWATER_DENSITY_KG_M3):
+        """Sway-roll coefficients and excitation integrals at frequencies ``omega``.
+
+        The antisymmetric counterparts of :meth:`coefficients` (roll about the centre of the
+        waterline, port up; ``N_2 = n_y``, ``N_4 = y n_z - z n_y``, normals out of the
+        body).  With the incident wave of the module notes, the odd parts of the
+        Froude-Krylov and diffraction integrands::
+
+            froude_j      = 2 i int_port N_j cosh k(z+h)/cosh kh sin(k y s) ds
+            diffraction_j = 2 i int_port psi_j [n_z sinh k(z+h) sin(k y s)
+                                                + s n_y cosh k(z+h) cos(k y s)] / sinh kh ds
+
+        (Froude-Krylov on the real contour, diffraction on the rectangle).
+
+        Parameters
+        ----------
+        omega, wavenumber_rad_m, heading_sin, rho
+            As :meth:`coefficients` (rad/s, rad/m, -, kg/m^3).
+
+        Returns
+        -------
+        added, damping : ndarray, shape (s, n, 2, 2)
+            ``a_jk`` and ``b_jk`` (sway, roll): kg/m, kg, kg m (and per second).
+        froude, diffraction : ndarray of complex, shape (s, n, 2)
+            The integrals above, m and m^2 (sway); m^2 and m^3 (roll).
+        """
+        if not self.has_lateral:
+            raise InputError("table", "this section table has no sway-roll radiation")
+        return self._lateral_terms(self._shared(omega, wavenumber_rad_m, heading_sin), rho)
+
+    def all_coefficients(self, omega, wavenumber_rad_m, heading_sin, *,
+                         rho: float = SEAWATER_DENSITY_KG_M3):
+        """:meth:`coefficients` and :meth:`lateral_coefficients` at once (the incident wave's
+        factors on the contours computed once): a pair of their tuples."""
+        shared = self._shared(omega, wavenumber_rad_m, heading_sin)
+        return self._heave_terms(shared, rho), self._lateral_terms(shared, rho)
+
+    def _shared(self, omega, wavenumber_rad_m, heading_sin) -> dict:
+        """The interpolation weights and the incident wave's factors on the contours."""
+        w = np.asarray(omega, dtype=float)
+        return dict(self._wave_factors(wavenumber_rad_m, heading_sin), w=w,
+                    index=self._interpolate(w))
+
+    def _wave_factors(self, wavenumber_rad_m, heading_sin) -> dict:
+        """The incident wave's factors on the contours, which depend on the waves alone
+        (read-only arrays; the last :data:`WAVE_CACHE_SIZE` are kept)."""
         k = np.asarray(wavenumber_rad_m, dtype=float)
         s = np.asarray(heading_sin, dtype=float)
-        j0, j1, t = self._interpolate(w)
-
-        def at(table):
-            tt = t.reshape((1, -1) + (1,) * (table.ndim - 2))
-            return (1.0 - tt) * table[:, j0] + tt * table[:, j1]
-
-        force = at(self.force)
-        added = rho * force.real
-        damping = rho * w[None, :] * force.imag
+        key = (id(self), k.tobytes(), s.tobytes())
+        held = _WAVE_FACTORS.get(key)
+        if held is not None and held[0]() is self:
+            return held[1]
         h = self.depth_m
+        a, d = self.half_beam_m, self.draft_m
         ks = (k * s)[None, :, None]
         decay = _cosh_ratio(k[None, :, None], self.froude_krylov_z[:, None, :] + h, h)
-        froude = 2.0 * np.einsum("sp,snp->sn", self.froude_krylov_nz_ds,
-                                 decay * np.cos(ks * self.froude_krylov_y[:, None, :]))
-        a, d = self.half_beam_m, self.draft_m
-        yq = self.bottom_y[None, None, :] * a[:, None, None]                  # (s, 1, q)
-        bottom = a[:, None] * np.einsum("snq,snq,q->sn", at(self.bottom_phi),
-                                        np.cos(ks * yq), self.bottom_weights)
-        bottom_term = -2.0 * bottom * _sinh_ratio(k[None, :], h - d[:, None], h)
-        wall = np.einsum("snr,snr,sr->sn", at(self.wall_phi),
-                         _sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h),
-                         self.wall_weights)
-        wall_term = -2.0 * s[None, :] * np.sin(k[None, :] * s[None, :] * a[:, None]) * wall
-        return added, damping, froude, bottom_term + wall_term
+        across = decay * np.exp(1j * ks * self.froude_krylov_y[:, None, :])      # (s, n, p)
+        bottom = np.exp(1j * ks * self.bottom_y[None, None, :] * a[:, None, None])
+        found = dict(
+            s=s.copy(), across=across,
+            bottom=bottom * (a[:, None] * self.bottom_weights[None, :])[:, None, :],
+            edge=np.exp(1j * ks[..., 0] * a[:, None]),
+            keel=_sinh_ratio(k[None, :], h - d[:, None], h),
+            wall=_sinh_ratio_cosh(k[None, :, None], self.wall_u[:, None, :], h)
+            * self.wall_weights[:, None, :])
+        for value in found.values():
+            value.flags.writeable = False
+        while len(_WAVE_FACTORS) >= WAVE_CACHE_SIZE:
+            _WAVE_FACTORS.pop(next(iter(_WAVE_FACTORS)), None)
+        _WAVE_FACTORS[key] = (weakref.ref(self), found)
+        return found
+
+    def _heave_terms(self, shared, rho):
+        """``a33, b33``, the Froude-Krylov and diffraction integrals of :meth:`coefficients`."""
+        w, s, index = shared["w"], shared["s"], shared["index"]
+        force = _linear(self.force, *index)
+        froude = 2.0 * np.matmul(shared["across"].real, self.froude_krylov_nz_ds[..., None])[
+            ..., 0]
+        bottom = np.einsum("snq,snq->sn", _linear(self.bottom_phi, *index),
+                           shared["bottom"].real)
+        wall = np.einsum("snr,snr->sn", _linear(self.wall_phi, *index), shared["wall"])
+        diffraction = (-2.0 * bottom * shared["keel"]
+                       - 2.0 * s[None, :] * shared["edge"].imag * wall)
+        return rho * force.real, rho * w[None, :] * force.imag, froude, diffraction
+
+    def _lateral_terms(self, shared, rho):
+        """The sway-roll tuple of :meth:`lateral_coefficients`."""
+        w, s, index = shared["w"], shared["s"], shared["index"]
+        force = _linear(self.lateral_force, *index)
+        roll_ds = (self.froude_krylov_y * self.froude_krylov_nz_ds
+                   - self.froude_krylov_z * self.froude_krylov_ny_ds)
+        froude = 2j * np.matmul(shared["across"].imag,
+                                np.stack([self.froude_krylov_ny_ds, roll_ds], axis=-1))
+        bottom = np.matmul(_linear(self.lateral_bottom_phi, *index),
+                           shared["bottom"].imag[..., None])[..., 0]
+        wall = np.matmul(_linear(self.lateral_wall_phi, *index), shared["wall"][..., None])[
+            ..., 0]
+        across = (s[None, :] * shared["edge"].real)[..., None]
+        diffraction = 2j * (-bottom * shared["keel"][..., None] + across * wall)
+        return (rho * force.real, rho * w[None, :, None, None] * force.imag, froude,
+                diffraction)
+
+
+def _linear(table, j0, j1, t):
+    """Linear interpolation of ``table`` (s, g, ...) between grid columns ``j0``, ``j1``."""
+    tt = t.reshape((1, -1) + (1,) * (table.ndim - 2))
+    return (1.0 - tt) * table[:, j0] + tt * table[:, j1]
 
 
 def _cosh_ratio(k, u, h):
@@ -373,14 +647,22 @@ def section_table(contour_y, contour_z, depth_m: float, omegas, *,
     d = np.minimum(area / beam, -z.min(axis=1))   # a bulbous section: as deep as it is
     a = 0.5 * area / d
     modes = default_modes(h, a) if n_modes is None else int(n_modes)
-    rad = rectangle_heave(a, d, h, w, gravity=gravity, n_modes=modes)
+    a, d, h, w, N = _rectangles(a, d, h, w, gravity, modes)
+    shared = _modes(a, d, h, w, gravity, N)
+    rad = _heave_solution(a, d, h, w, N, shared)
+    lateral = _sway_roll_solution(a, d, h, w, N, shared)
     ay, az, by, bz = y[:, :-1], z[:, :-1], y[:, 1:], z[:, 1:]
     return SectionTable(depth_m=h, omega=w, half_beam_m=a, draft_m=d, force=rad["force"],
                         bottom_phi=rad["bottom_phi"], wall_phi=rad["wall_phi"],
                         bottom_y=rad["bottom_y"], bottom_weights=rad["bottom_weights"],
                         wall_u=rad["wall_u"], wall_weights=rad["wall_weights"],
                         froude_krylov_nz_ds=-(by - ay), froude_krylov_y=0.5 * (ay + by),
-                        froude_krylov_z=0.5 * (az + bz))
+                        froude_krylov_z=0.5 * (az + bz), froude_krylov_ny_ds=bz - az,
+                        lateral_force=lateral["force"],
+                        lateral_bottom_phi=np.ascontiguousarray(
+                            np.moveaxis(lateral["bottom_phi"], -1, 2)),
+                        lateral_wall_phi=np.ascontiguousarray(
+                            np.moveaxis(lateral["wall_phi"], -1, 2)))
 
 
 def finite_depth_section_coefficients(contour_y, contour_z, omegas, depth_m: float, *,
