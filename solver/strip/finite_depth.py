@@ -79,6 +79,7 @@ finite-depth decay of the incident pressure and velocities (the deep-water ``exp
 from __future__ import annotations
 
 import math
+import threading
 import weakref
 from dataclasses import dataclass
 
@@ -98,6 +99,7 @@ WAVE_CACHE_SIZE = 4
 speed meet the same waves on the same table again)."""
 
 _WAVE_FACTORS: dict = {}
+_WAVE_FACTORS_LOCK = threading.Lock()  # checks run in threads of one API process
 
 MAX_NU_H = 300.0
 """Largest ``omega^2 h / g`` taken (``cosh k_0 h`` stays far from overflow)."""
@@ -538,9 +540,10 @@ class SectionTable:
             * self.wall_weights[:, None, :])
         for value in found.values():
             value.flags.writeable = False
-        while len(_WAVE_FACTORS) >= WAVE_CACHE_SIZE:
-            _WAVE_FACTORS.pop(next(iter(_WAVE_FACTORS)), None)
-        _WAVE_FACTORS[key] = (weakref.ref(self), found)
+        with _WAVE_FACTORS_LOCK:
+            while len(_WAVE_FACTORS) >= WAVE_CACHE_SIZE:
+                _WAVE_FACTORS.pop(next(iter(_WAVE_FACTORS)), None)
+            _WAVE_FACTORS[key] = (weakref.ref(self), found)
         return found
 
     def _heave_terms(self, shared, rho):
