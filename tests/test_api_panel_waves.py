@@ -276,3 +276,19 @@ def test_the_pressure_form_reaches_the_solver(monkeypatch, given, solved):
         run_wave_problem({"request": body})
     assert seen["speed_pressure"] == solved and seen["speed_m_s"] == pytest.approx(
         3.0 * KNOT_M_S)
+
+
+def test_a_free_surface_the_exact_plan_refuses_is_named_as_the_requests_mesh(monkeypatch):
+    """The submission's estimate is a lower bound: what only the exact mesh plan refuses fails
+    in the job, naming the request's field (``mesh``), not the solver's (``free_surface``)."""
+    import solver.panel.problems as problems
+    from solver.errors import InputError
+
+    def refuse(*args, **kwargs):
+        raise InputError("free_surface", "needs 9 GiB of dense matrices")
+
+    monkeypatch.setattr(problems, "solve_wave_problems", refuse)
+    body = waves_body(headings_deg=[180.0], wavelength_over_length=[2.0])
+    with pytest.raises(InputError) as refused:
+        run_wave_problem({"request": body})
+    assert refused.value.field == "mesh" and "9 GiB" in refused.value.reason

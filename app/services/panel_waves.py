@@ -37,7 +37,7 @@ import numpy as np
 from app.schemas.panel_run import PanelWavesRequest
 from app.services.hulls import build_hull
 from solver.constants import GRAVITY_M_S2, knots_to_m_s
-from solver.errors import InputError, PhysicsError
+from solver.errors import InputError, PhysicsError, SolverError
 from solver.panel.forward import FOLLOWING_SEAS_COSINE, encounter_frequency
 from solver.panel.mesh import hull_mesh
 from solver.panel.radiation import critical_angle, finite_depth_wavenumber, ring_wave
@@ -379,12 +379,18 @@ def run_wave_problem(payload: dict, progress=None) -> dict:
         def report(done, total):
             progress(0.9 * done / total, f"frequency {done} of {total}")
     start = time.perf_counter()
-    solution = solve_wave_problems(
-        merged, frequencies.solved, frequencies.headings, request.depth_m,
-        free_surface=options, rho=request.density_kg_m3, reference_points=refs,
-        radiation_condition=condition, speed_m_s=frequencies.speed_m_s,
-        speed_pressure=request.speed_pressure or "direct",
-        memory_limit_bytes=MEMORY_LIMIT_BYTES, progress=report)
+    try:
+        solution = solve_wave_problems(
+            merged, frequencies.solved, frequencies.headings, request.depth_m,
+            free_surface=options, rho=request.density_kg_m3, reference_points=refs,
+            radiation_condition=condition, speed_m_s=frequencies.speed_m_s,
+            speed_pressure=request.speed_pressure or "direct",
+            memory_limit_bytes=MEMORY_LIMIT_BYTES, progress=report)
+    except SolverError as exc:
+        if exc.field != "free_surface":
+            raise
+        # the free-surface mesh is built from the request's `mesh` parameters: name those
+        raise type(exc)("mesh", exc.reason) from exc
     coefficients = solution.coefficients
     warnings += damping_warnings(coefficients)
     labels = coefficients.dofs
