@@ -39,9 +39,10 @@ from solver.ukc.transit import (
 MODEL_VERSION = "ukc-transit/1"
 JOB_KIND = "transit"
 
-WAVES_WORK = 4.0
-"""Work of one route point's check with waves (closed-form motions), in calm checks
-(measured: about 7 ms against 2 ms)."""
+WAVES_WORK = 12.0
+"""Work of one route point's check with waves, in calm checks: strip-theory motions with the
+section table of the point's depth built on first use (measured on the example transit: 9-12
+times a calm check in head, bow-quartering and beam seas)."""
 EVALUATIONS_PER_CHECK = 1000.0
 """Departure x route point evaluations of the swept water level done in the time of one calm
 check (about 2 us each, the answer's own size included)."""
