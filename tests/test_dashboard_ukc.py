@@ -442,3 +442,33 @@ def test_the_transit_route_is_edited_and_its_refusals_shown_at_the_point(live):
     selector = f'#tr-route .field-error[data-error-for="{field}"]'
     wait_for(driver, lambda d: by_css(d, selector), what="the chainage's error")
     assert by_css(driver, selector)[0].text == refused["detail"][0]["reason"]
+
+
+# --------------------------------------------------------------------------- a queued check
+
+
+def test_a_check_queued_as_a_job_is_followed_to_its_answer(live):
+    """The page's ``answerOf`` (``api.js``), which the check and the window submit with: a
+    202 (here forced by ``?mode=job``) is polled at ``GET /v1/ukc-checks/{id}`` while the
+    worker computes it, the progress reported on the way, and the answer is the API's."""
+    service, driver = live
+    open_dashboard(service, driver)
+    service.start_worker()
+    body = {**UKC_CHECK_EXAMPLE, "policy": {"net_ukc_m": 0.55}}  # not in the cache yet
+    result = driver.execute_async_script(
+        "const [body, done] = arguments;"
+        "import(new URL('static/js/api.js', document.baseURI).href).then(async (m) => {"
+        "  const seen = [];"
+        "  try {"
+        "    const answer = await m.answerOf('v1/ukc-checks', body,"
+        "                                    (fraction) => seen.push(fraction), {mode: 'job'});"
+        "    done({answer, seen});"
+        "  } catch (exc) { done({error: String(exc)}); }"
+        "});", body)
+    assert "error" not in result, result
+    assert result["seen"] and all(0.0 <= f <= 1.0 for f in result["seen"])  # it was a job
+    status, job = service.call("GET", f"/v1/jobs/{result['answer']['id']}")
+    assert status == 200 and job["kind"] == "ukc_check" and job["status"] == "done"
+    status, answer = service.call("POST", "/v1/ukc-checks", body)
+    assert status == 200 and answer["id"] == result["answer"]["id"]  # the job's, cached
+    assert answer["margin_m"] == result["answer"]["margin_m"]

@@ -282,10 +282,15 @@ def assert_no_500_nor_reset(report, dependency: str) -> None:
                                        for r in report.reasons), report.reasons
 
 
+OUTAGE_S = 20.0
+"""How long the database is stopped under load."""
+
+
 @pytest.mark.postgres
 @pytest.mark.redis
 def test_the_database_stopped_under_load_is_503_and_recovers(tmp_path):
-    """PostgreSQL (a private cluster) stopped for 8 s while three keep-alive clients read,
+    """PostgreSQL (a private cluster) stopped for ``OUTAGE_S`` (20 s, issue 16's figure) while
+    three keep-alive clients read,
     submit batches and probe `/readyz`: 503 with Retry-After naming the database, no other
     5xx, no reset connection; after the restart the same `ukc serve` (not restarted) answers
     again and every batch answered 202 is done, once."""
@@ -307,7 +312,7 @@ def test_the_database_stopped_under_load_is_503_and_recovers(tmp_path):
             wait_for(lambda: load.report.statuses[202] >= 2, what="the load running")
             postgres.stop()
             stopped = time.monotonic()
-            time.sleep(8.0)
+            time.sleep(OUTAGE_S)
             postgres.start()
             restarted = time.monotonic()
             wait_for(lambda: load.report.last_ok_at > restarted, what="answers after restart")

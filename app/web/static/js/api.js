@@ -103,9 +103,10 @@ const JOB_POLL_MS = 1000;
  * answer: at once, or -- when the service queued it as a job (202, no `verdict`) -- by
  * polling `path/{id}` until the job is done, calling `onProgress(fraction, message)` on the
  * way.  A job that failed or was cancelled rejects with the service's 409 (an ApiError).
+ * `query` goes with the POST (e.g. `{ mode: "job" }`).
  */
-export async function answerOf(path, body, onProgress = () => {}) {
-  let answer = await api(path, { method: "POST", body });
+export async function answerOf(path, body, onProgress = () => {}, query = undefined) {
+  let answer = await api(path, { method: "POST", body, query });
   while (answer.verdict === undefined && answer.id) {
     onProgress(answer.progress ?? 0, answer.message ?? "queued");
     await new Promise((resolve) => setTimeout(resolve, JOB_POLL_MS));
