@@ -30,6 +30,7 @@ def test_a_405_allows_every_method_of_the_path(client, method, path, allow):
 @pytest.mark.parametrize(("body", "kind", "words"), [
     (b"[" * 100_000 + b"]" * 100_000, "json_too_deep", "nested too deeply"),
     (b'{"ship": "\xff"}', "json_invalid", "not valid UTF-8"),
+    (b'{bad json', "json_invalid", "not valid JSON (at character 1: Expecting property name"),
 ])
 def test_an_unreadable_body_says_why(client, body, kind, words):
     response = client.post("/v1/squat", content=body,
@@ -71,3 +72,13 @@ def test_since_and_until_refuse_epoch_numbers(client, value):
         assert response.status_code == 422
         assert response.json()["detail"][0]["field"] == name
         assert "epoch" in response.json()["detail"][0]["reason"]
+
+
+@pytest.mark.parametrize("content_type", ["application/x-www-form-urlencoded", "text/plain"])
+def test_a_body_that_is_not_json_is_a_415_naming_the_media_type(client, content_type):
+    response = client.post("/v1/squat", content=b"ship=1",
+                           headers={"Content-Type": content_type})
+    assert response.status_code == 415, response.text
+    [detail] = response.json()["detail"]
+    assert detail["field"] == "body" and detail["type"] == "unsupported_media_type"
+    assert content_type in detail["reason"] and "application/json" in detail["reason"]

@@ -133,9 +133,19 @@ DISCRIMINATOR_FIELDS = {"problem_invalid": "problem"}
 
 
 def validation_details(errors) -> list[dict]:
-    """Pydantic errors as ``{"field", "reason", "type", "loc"}`` entries."""
+    """Pydantic errors as ``{"field", "reason", "type", "loc"}`` entries (a body that is not
+    JSON is named ``body``, with the position and the parser's reason, not as a field)."""
     out = []
     for error in errors:
+        if error.get("type") == "json_invalid":
+            position = next((x for x in error.get("loc", ())[1:] if isinstance(x, int)), None)
+            why = (error.get("ctx") or {}).get("error")
+            out.append({"field": "body", "reason": "the request body is not valid JSON"
+                        + (f" (at character {position}" if position is not None else "")
+                        + (f": {why}" if why else "")
+                        + (")" if position is not None else ""),
+                        "type": "json_invalid", "loc": ["body"]})
+            continue
         reason = error.get("msg", "invalid")
         if reason.startswith("Value error, "):
             reason = reason[len("Value error, "):]
@@ -171,6 +181,17 @@ def unreadable_body(cause: BaseException | None) -> dict:
             "type": "json_invalid", "loc": ["body"]}
 
 
+def not_json_body(request: Request, errors) -> bool:
+    """Whether a JSON body was refused only because it came as another media type (a form, a
+    text): FastAPI then sees no object at ``body``.  Such a request is a 415, not a 422."""
+    kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if not kind or kind == "application/json" or kind.endswith("+json"):
+        return False
+    return any(tuple(e.get("loc", ())) == ("body",)
+               and e.get("type") in ("model_attributes_type", "dict_type", "missing")
+               for e in errors)
+
+
 def quota_details(exc) -> list[dict]:
     """The body entries of a 429 for ``app.jobs.service.QuotaExceeded``: the field names the
     quota (``quota.jobs`` or ``quota.cases``)."""
@@ -187,7 +208,14 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(RequestValidationError)
     async def _validation(request: Request, exc: RequestValidationError):
-        return JSONResponse(status_code=422, content={"detail": validation_details(exc.errors())})
+        errors = exc.errors()
+        if not_json_body(request, errors):
+            kind = request.headers.get("content-type", "").split(";")[0].strip()
+            return JSONResponse(status_code=415, content={"detail": [{
+                "field": "body", "reason": f"the request body must be JSON (Content-Type: "
+                f"application/json), not {kind}", "type": "unsupported_media_type",
+                "loc": ["body"]}]})
+        return JSONResponse(status_code=422, content={"detail": validation_details(errors)})
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException):

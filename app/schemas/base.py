@@ -64,6 +64,7 @@ ERROR_RESPONSES = {
     status: {"model": ErrorResponse, "description": text}
     for status, text in ((401, "No valid API key."), (403, "The key lacks the scope."),
                          (404, "No such stored object."), (413, "Request body too large."),
+                         (415, "The body is not JSON (Content-Type: application/json)."),
                          (422, "Invalid or physically impossible request: the field and the "
                                "reason."),
                          (429, "Rate limit or job quota exceeded (see Retry-After)."))
