@@ -82,3 +82,17 @@ def test_a_body_that_is_not_json_is_a_415_naming_the_media_type(client, content_
     [detail] = response.json()["detail"]
     assert detail["field"] == "body" and detail["type"] == "unsupported_media_type"
     assert content_type in detail["reason"] and "application/json" in detail["reason"]
+
+
+def test_a_201_names_what_it_stored_in_location(client):
+    from app.schemas.ukc import UKC_CHECK_EXAMPLE
+
+    for path, body in (("/v1/encounters", ENCOUNTER_EXAMPLE), ("/v1/ukc-checks", UKC_CHECK_EXAMPLE),
+                       ("/v1/ships", {"name": "Alpha", "hull": {"library": "wigley"}})):
+        created = client.post(path, json=body)
+        assert created.status_code == 201, created.text
+        location = created.headers["location"]
+        assert location == f"{path}/{created.json()['id']}"
+        assert client.get(location).status_code == 200
+    again = client.post("/v1/encounters", json=ENCOUNTER_EXAMPLE)
+    assert again.status_code == 200 and "location" not in again.headers  # cached: nothing new

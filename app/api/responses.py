@@ -11,10 +11,12 @@ from fastapi import Response
 from fastapi.responses import StreamingResponse
 
 
-def json_response(content, status_code: int = 200) -> Response:
-    """``content`` (plain data) as an ``application/json`` response, encoded by orjson."""
+def json_response(content, status_code: int = 200, location: str | None = None) -> Response:
+    """``content`` (plain data) as an ``application/json`` response, encoded by orjson;
+    ``location`` (a 201's or 202's resource) as its ``Location`` header."""
     return Response(orjson.dumps(content), status_code=status_code,
-                    media_type="application/json")
+                    media_type="application/json",
+                    headers=None if location is None else {"Location": location})
 
 
 def streamed(pieces: Iterable[bytes | str], media_type: str,

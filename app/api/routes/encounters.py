@@ -37,7 +37,8 @@ def post_encounter(body: EncounterRequest, request: Request,
         on_solve=lambda seconds: observe_solve("encounter", seconds), tenant=principal.tenant,
         ships_of=principal.visible_tenant)
     count_cache(hit=not created)
-    return json_response(answer, status_code=201 if created else 200)
+    return json_response(answer, status_code=201 if created else 200,
+                         location=f"/v1/encounters/{answer['id']}" if created else None)
 
 
 @router.get("/encounters", summary="Stored encounters the key's tenant asked for (admin: "

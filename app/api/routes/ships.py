@@ -2,7 +2,7 @@
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, HTTPException, Query
+from fastapi import APIRouter, Depends, HTTPException, Query, Response
 from sqlalchemy.orm import Session
 
 from app.api.deps import Principal, get_session, require_scope
@@ -16,8 +16,11 @@ router = APIRouter(prefix="/v1", tags=["ships"], responses=ERROR_RESPONSES)
 
 @router.post("/ships", status_code=201, summary="Store a named ship description")
 def post_ship(body: StoredShipIn, session: Annotated[Session, Depends(get_session)],
-              principal: Annotated[Principal, Depends(require_scope("compute"))]) -> dict:
-    return create_ship(session, body, principal.key_id, tenant=principal.tenant)
+              principal: Annotated[Principal, Depends(require_scope("compute"))],
+              response: Response) -> dict:
+    ship = create_ship(session, body, principal.key_id, tenant=principal.tenant)
+    response.headers["Location"] = f"/v1/ships/{ship['id']}"
+    return ship
 
 
 @router.get("/ships", summary="Stored ships of the key's tenant (admin: every tenant's), "

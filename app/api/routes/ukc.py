@@ -41,12 +41,11 @@ identical request already queued or running is answered with its job (`cached: t
 
 
 def _answer_or_job(answer: dict, status: int, path: str) -> Response:
-    if status == 202:
-        response = json_response(answer, status_code=202)
-        response.headers["Location"] = f"{path}/{answer['id']}"
-        return response
-    count_cache(hit=status == 200)
-    return json_response(answer, status_code=status)
+    """A new answer (201) or a job (202) with its ``Location``; a cached answer (200)."""
+    if status != 202:
+        count_cache(hit=status == 200)
+    return json_response(answer, status_code=status,
+                         location=f"{path}/{answer['id']}" if status in (201, 202) else None)
 
 
 def _post_options(request: Request, principal: Principal, mode: str, max_work: float) -> dict:
