@@ -175,3 +175,25 @@ def test_squat_of_a_stored_ship(client):
                                                       "speed_kn": 8.0}, "water": {"depth_m": 10}})
     assert by_id.status_code == 200
     assert by_id.json()["sinkage_lcf_m"] == by_name.json()["sinkage_lcf_m"]
+
+
+def test_the_verdict_names_its_threshold_and_a_get_may_ask_another(client):
+    """The verdict depends on the asker's required UKC, which is not part of the cache key (the
+    physics is shared): each answer echoes the threshold its verdicts used; a GET uses the
+    storing request's, or ``?required_ukc_m=``."""
+    first = client.post("/v1/encounters", json={**ENCOUNTER, "required_ukc_m": 1.0})
+    least = min(ship["min_ukc_m"] for ship in first.json()["ships"])
+    strict = least + 0.5
+    again = client.post("/v1/encounters", json={**ENCOUNTER, "required_ukc_m": strict})
+    assert again.json()["cached"] is True and again.json()["required_ukc_m"] == strict
+    assert {s["verdict"] for s in again.json()["ships"]} == {"fail"}
+    path = f"/v1/encounters/{first.json()['id']}"
+    stored = client.get(path).json()
+    assert stored["required_ukc_m"] == 1.0 and {s["verdict"] for s in stored["ships"]} == {"pass"}
+    asked = client.get(path, params={"required_ukc_m": strict}).json()
+    assert asked["required_ukc_m"] == strict and {s["verdict"] for s in asked["ships"]} == {"fail"}
+    bare = client.post("/v1/encounters", json={k: v for k, v in ENCOUNTER.items()
+                                               if k != "required_ukc_m"}).json()
+    assert bare["required_ukc_m"] is None and {s["verdict"] for s in bare["ships"]} == {None}
+    refused = client.get(path, params={"required_ukc_m": -1.0})
+    assert refused.status_code == 422 and refused.json()["detail"][0]["field"] == "required_ukc_m"

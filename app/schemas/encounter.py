@@ -120,6 +120,10 @@ class ShipResultOut(ResponseModel):
 class EncounterResponse(ResponseModel):
     id: str | None = Field(description="Stored result id (GET /v1/encounters/{id}).")
     cached: bool
+    required_ukc_m: float | None = Field(None, description="The net UKC the ships' verdicts "
+                                         "are against, m: the request's (a GET: its "
+                                         "?required_ukc_m=, else the storing request's); "
+                                         "null: no verdicts.")
     kind: str
     separation_m: float
     relative_speed_kn: float

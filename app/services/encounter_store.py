@@ -16,16 +16,25 @@ from app.services.single_flight import SingleFlight
 FLIGHTS = SingleFlight()
 
 
+def with_verdicts(answer: dict, required_ukc_m: float | None) -> dict:
+    """``answer`` (a copy) with each ship's verdict against ``required_ukc_m`` and the
+    threshold echoed (``None``: no verdict)."""
+    answer = {**answer, "ships": [dict(ship) for ship in answer["ships"]],
+              "required_ukc_m": required_ukc_m}
+    for ship in answer["ships"]:
+        ship["verdict"] = None if required_ukc_m is None else (
+            "pass" if ship["min_ukc_m"] >= required_ukc_m else "fail")
+    return answer
+
+
 def personalised(stored: dict, encounter_id: str, cached: bool,
                  request: EncounterRequest) -> dict:
-    """A stored answer with this request's labels and verdicts (not part of the cache key)."""
-    answer = {**stored, "id": encounter_id, "cached": cached,
-              "ships": [dict(ship) for ship in stored["ships"]]}
+    """A stored answer with this request's labels and verdicts (neither is part of the cache
+    key: the physics is shared, the threshold is the asker's)."""
+    answer = with_verdicts({**stored, "id": encounter_id, "cached": cached},
+                           request.required_ukc_m)
     for ship, spec in zip(answer["ships"], (request.ship, request.other), strict=True):
         ship["name"] = spec.name
-        required = request.required_ukc_m
-        ship["verdict"] = None if required is None else (
-            "pass" if ship["min_ukc_m"] >= required else "fail")
     return answer
 
 
@@ -93,10 +102,14 @@ def encounter_through_cache(session_factory, request: EncounterRequest,
             return personalised(row.result, row.id, not created, resolved), created
 
 
-def stored_encounter(session, encounter_id: str, tenant: str | None = None) -> dict:
-    """The stored encounter ``encounter_id`` (one ``tenant`` asked for, when given);
-    :class:`NotFound` if none."""
+def stored_encounter(session, encounter_id: str, tenant: str | None = None,
+                     required_ukc_m: float | None = None) -> dict:
+    """The stored encounter ``encounter_id`` (one ``tenant`` asked for, when given), its
+    verdicts against ``required_ukc_m`` (default: the threshold of the request that stored
+    it, echoed in the answer); :class:`NotFound` if none."""
     row = repository.get_encounter(session, encounter_id, tenant=tenant)
     if row is None:
         raise NotFound(f"no stored encounter {encounter_id!r}")
-    return {**row.result, "id": row.id, "cached": True}
+    required = required_ukc_m if required_ukc_m is not None else (row.request or {}).get(
+        "required_ukc_m")
+    return with_verdicts({**row.result, "id": row.id, "cached": True}, required)

@@ -68,9 +68,14 @@ def list_encounters(session: Annotated[Session, Depends(get_session)],
 def read_encounter(encounter_id: str, request: Request,
                    session: Annotated[Session, Depends(get_session)],
                    principal: Annotated[Principal, Depends(require_scope("read"))],
-                   format: Annotated[Literal["json", "csv"] | None, Query()] = None):
+                   format: Annotated[Literal["json", "csv"] | None, Query()] = None,
+                   required_ukc_m: Annotated[float | None, Query(
+                       ge=0.0, le=100.0, description="Judge the ships' least UKC against "
+                       "this net UKC, m (default: the threshold of the request that stored "
+                       "it).")] = None):
     try:
-        answer = stored_encounter(session, encounter_id, tenant=principal.visible_tenant)
+        answer = stored_encounter(session, encounter_id, tenant=principal.visible_tenant,
+                                  required_ukc_m=required_ukc_m)
     except NotFound as exc:
         raise _not_found(exc) from exc
     wants_csv = format == "csv" or (format is None and "text/csv" in request.headers.get(
