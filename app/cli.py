@@ -25,6 +25,9 @@ cli = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Under-keel clearance: ship squat in shallow water.")
 
 EXIT_BAD_INPUT = 2
+EXIT_NO_GO = 3
+"""Exit code of ``ukc check`` / ``ukc transit`` when the verdict is no-go, and of ``ukc
+encounter --required-ukc-m`` when a ship fails it (0: go / pass)."""
 
 
 def fail(message: str) -> None:
@@ -219,7 +222,9 @@ def encounter(
     plot: Annotated[Path | None, typer.Option(help="Draw the histories (.png or .svg).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the API's JSON answer.")] = False,
 ):
-    """Two ships passing: peaks of sinkage and trim of both, histories as CSV and a plot."""
+    """Two ships passing: peaks of sinkage and trim of both, histories as CSV and a plot.
+    Exit code 0; 3 when --required-ukc-m is given and a ship's least UKC is below it (FAIL);
+    2 bad input."""
     from app.schemas.encounter import EncounterRequest
     from app.services.encounters import histories_csv, solve_encounter
 
@@ -242,8 +247,14 @@ def encounter(
         plot.write_bytes(render(encounter_figure(answer), plot.suffix.lower()[1:]))
     if as_json:
         typer.echo(json.dumps(answer, indent=2))
-        return
-    print_encounter(answer)
+    else:
+        print_encounter(answer)
+    verdicts = [ship["verdict"] for ship in answer["ships"] if ship["verdict"]]
+    if verdicts and not as_json:
+        typer.echo("\n" + ("PASS: both ships keep the required UKC" if "fail" not in verdicts
+                           else "FAIL: a ship's least UKC is below the required UKC"))
+    if "fail" in verdicts:
+        raise typer.Exit(EXIT_NO_GO)
 
 
 def print_encounter(answer: dict) -> None:
@@ -776,10 +787,6 @@ def panel_run(
         typer.echo(f"{ship['name'] or 'ship'}: 3-D minus slender-body peak LCF sinkage "
                    f"{ship['peak_sinkage_lcf_difference_m']:+.3f} m, least UKC "
                    f"{ship['min_ukc_difference_m']:+.3f} m", err=True)
-
-
-EXIT_NO_GO = 3
-"""Exit code of ``ukc check`` / ``ukc transit`` when the verdict is no-go (0: go)."""
 
 
 def _allowances(items: list[str]) -> dict:

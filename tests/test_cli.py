@@ -60,14 +60,27 @@ def test_encounter_table_csv_and_plot(tmp_path):
     csv_path, png = tmp_path / "h.csv", tmp_path / "h.png"
     run = ukc("encounter", "--hull", "gourlay_containership", "--speed-kn", "15",
               "--other-hull", "gourlay_bulk_carrier", "--other-speed-kn", "10",
-              "--separation-m", "300", "--depth-m", "15", "--required-ukc-m", "1.0",
+              "--separation-m", "300", "--depth-m", "15", "--required-ukc-m", "0.5",
               "--csv", str(csv_path), "--plot", str(png))
     assert run.returncode == 0, run.stderr
     assert "LCF sinkage" in run.stdout and "minimum UKC" in run.stdout
+    assert run.stdout.rstrip().endswith("PASS: both ships keep the required UKC")
     lines = csv_path.read_text().splitlines()
     assert lines[0].startswith("time_s,x_cc_m,ship_sinkage_lcf_m")
     assert len(lines) > 200
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_an_encounter_below_the_required_ukc_fails_with_exit_code_3():
+    args = ("encounter", "--hull", "gourlay_containership", "--speed-kn", "15",
+            "--other-hull", "gourlay_containership", "--other-speed-kn", "15",
+            "--separation-m", "200", "--depth-m", "15")
+    failing = ukc(*args, "--required-ukc-m", "2.5")  # least UKC ~1.85 m
+    assert failing.returncode == 3, failing.stderr
+    assert failing.stdout.rstrip().endswith("FAIL: a ship's least UKC is below the required UKC")
+    as_json = ukc(*args, "--required-ukc-m", "2.5", "--json")
+    assert as_json.returncode == 3 and json.loads(as_json.stdout)["required_ukc_m"] == 2.5
+    assert ukc(*args).returncode == 0  # no threshold, no verdict
 
 
 def test_encounter_refuses_overlapping_ships():

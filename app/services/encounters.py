@@ -126,7 +126,8 @@ def encounter_response(request: EncounterRequest, hulls, water, result,
              for spec, hull, history in zip((request.ship, request.other), hulls,
                                             result.ships, strict=True)]
     return EncounterResponse(
-        id=None, cached=False, kind=result.kind, separation_m=result.separation_m,
+        id=None, cached=False, required_ukc_m=request.required_ukc_m, kind=result.kind,
+        separation_m=result.separation_m,
         relative_speed_kn=m_s_to_knots(result.relative_speed_m_s), depth_m=water.depth_m,
         channel=water.channel.kind, method=method, warnings=list(result.warnings), ships=ships)
 
