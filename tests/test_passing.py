@@ -274,3 +274,17 @@ def test_theory_warnings():
                        Water(16.0), "head_on", 40.0)
     text = " ".join(result.warnings)
     assert "far-field" in text and "lengths differ" in text
+
+
+def test_the_peak_parabola_is_the_least_squares_one_through_three_points():
+    """The closed-form parabola of the peak refinement against numpy's fit of the same three
+    points (unequal spacing, as on the sinh position grid)."""
+    from solver.passing.encounter import parabola_through
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        u0, u2 = -rng.uniform(0.1, 50.0), rng.uniform(0.1, 50.0)
+        ys = rng.normal(size=3)
+        fitted = np.polyfit([u0, 0.0, u2], ys, 2)
+        np.testing.assert_allclose(parabola_through(u0, u2, *ys), fitted, rtol=1e-9,
+                                   atol=1e-12 * np.abs(ys).max())

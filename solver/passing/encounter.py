@@ -145,13 +145,27 @@ def position_grid(length_short: float, length_long: float, lateral_scale: float,
     return c * np.sinh(u)
 
 
+def parabola_through(u0: float, u2: float, y0: float, y1: float, y2: float
+                     ) -> tuple[float, float, float]:
+    """``(a, b, c)`` of ``y = a u^2 + b u + c`` through ``(u0, y0), (0, y1), (u2, y2)``
+    (``u0 != u2``, both non-zero), in closed form::
+
+        c = y1,   a = ((y0 - y1) u2 - (y2 - y1) u0) / D,
+        b = ((y2 - y1) u0^2 - (y0 - y1) u2^2) / D,   D = u0 u2 (u0 - u2).
+    """
+    det = u0 * u2 * (u0 - u2)
+    d0, d2 = y0 - y1, y2 - y1
+    return (d0 * u2 - d2 * u0) / det, (d2 * u0 * u0 - d0 * u2 * u2) / det, y1
+
+
 def _refined_extreme(x: np.ndarray, t: np.ndarray, y: np.ndarray, largest: bool) -> Peak:
     """The extreme of ``y`` sampled on ``x``, refined by a parabola through three points."""
     values = y if largest else -y
     i = int(np.argmax(values))
     if 0 < i < y.size - 1:
         xs, ys = x[i - 1:i + 2], values[i - 1:i + 2]
-        a, b, c = np.polyfit(xs - xs[1], ys, 2)
+        a, b, c = parabola_through(float(xs[0] - xs[1]), float(xs[2] - xs[1]),
+                                   float(ys[0]), float(ys[1]), float(ys[2]))
         if a < 0.0:
             lo, hi = sorted((xs[0] - xs[1], xs[2] - xs[1]))
             offset = float(np.clip(-b / (2.0 * a), lo, hi))
