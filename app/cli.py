@@ -24,6 +24,24 @@ from solver.errors import SolverError
 cli = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Under-keel clearance: ship squat in shallow water.")
 
+
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            typer.echo(f"ukc {version('ukc')}")
+        except PackageNotFoundError:
+            typer.echo("ukc (not installed: a source checkout)")
+        raise typer.Exit()
+
+
+@cli.callback()
+def _options(version: Annotated[bool, typer.Option(
+        "--version", callback=_version, is_eager=True,
+        help="Print the version and exit.")] = False) -> None:
+    """Under-keel clearance: ship squat in shallow water, the UKC check, transits."""
+
 EXIT_BAD_INPUT = 2
 EXIT_NO_GO = 3
 """Exit code of ``ukc check`` / ``ukc transit`` when the verdict is no-go, and of ``ukc
@@ -308,7 +326,7 @@ def hulls(as_json: Annotated[bool, typer.Option("--json")] = False):
         h = entry["hydrostatics"]
         typer.echo(f"{entry['name']:<24} Lpp {h['lpp_m']:7.2f} m  B {h['beam_m']:6.2f} m  "
                    f"T {h['draft_m']:6.2f} m  Cb {h['block_coefficient']:.3f}  "
-                   f"{h['displacement_m3']:10.0f} m3")
+                   f"{h['displacement_m3']:10.4g} m3")
 
 
 @cli.command()
@@ -1024,11 +1042,28 @@ def transit(
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point.  A usage error (an unknown flag, a value that is not a
+    number, a missing argument) is one line naming the flag, exit code 2, as every other
+    refused input; ``--help`` and ``--version`` print and exit 0."""
+    from typer.exceptions import TyperException
+
     try:
-        cli()
-    except KeyboardInterrupt:
+        code = cli(standalone_mode=False)  # an Exit inside is returned as its code
+    except typer.Exit as exc:
+        sys.exit(exc.exit_code)
+    except (typer.Abort, KeyboardInterrupt):
         sys.exit(130)
+    except TyperException as exc:  # click's usage errors, as typer vendors them
+        context = getattr(exc, "ctx", None)
+        if type(exc).__name__ == "NoArgsIsHelpError" and context is not None:
+            typer.echo(context.get_help())
+            return
+        typer.echo(f"error: {exc.format_message()}" + (
+            f" (see `{context.command_path} --help`)" if context is not None else ""),
+            err=True)
+        sys.exit(getattr(exc, "exit_code", EXIT_BAD_INPUT))
+    if isinstance(code, int) and code:
+        sys.exit(code)
 
 
 if __name__ == "__main__":

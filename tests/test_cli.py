@@ -46,6 +46,8 @@ def test_squat_table_and_sections_file(tmp_path):
         (["--hull", "wigley", "--speed-kn", "-3", "--depth-m", "15"], "ship.speed_kn"),
         (["--hull", "wigley", "--speed-kn", "8", "--depth-m", "15", "--channel", "canal"],
          "water.channel"),
+        (["--hull", "wigley", "--speed-kn", "ten", "--depth-m", "15"], "'--speed-kn'"),
+        (["--hull", "wigley", "--speed-kn", "8", "--depth-m", "15", "--bogus"], "--bogus"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, words):
@@ -54,6 +56,13 @@ def test_bad_input_is_one_line_and_exit_2(args, words):
     lines = [line for line in run.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error:") and words in lines[0], run.stderr
     assert "Traceback" not in run.stderr
+
+
+def test_version_and_help_exit_0():
+    version = ukc("--version")
+    assert version.returncode == 0 and version.stdout.startswith("ukc ")
+    bare = ukc()
+    assert bare.returncode == 0 and "Usage" in bare.stdout and "check" in bare.stdout
 
 
 def test_encounter_table_csv_and_plot(tmp_path):
