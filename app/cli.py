@@ -13,7 +13,7 @@ import io
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 from pydantic import ValidationError
@@ -156,7 +156,8 @@ def squat(
     speed_kn: Annotated[float, typer.Option(help="Speed through the water, knots.")] = ...,
     depth_m: Annotated[float, typer.Option(help="Water depth, m.")] = ...,
     density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = 1025.0,
-    channel: Annotated[str, typer.Option(help="open, canal or dredged.")] = "open",
+    channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
+        help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
     outer_depth_m: Annotated[float | None, typer.Option(help="Depth beside the trench, m.")]
     = None,
@@ -223,11 +224,13 @@ def encounter(
     other_speed_kn: Annotated[float, typer.Option(help="Other ship speed, knots (0: moored).")]
     = ...,
     other_name: Annotated[str | None, typer.Option(help="Other ship name.")] = None,
-    kind: Annotated[str, typer.Option(help="head_on or overtaking.")] = "head_on",
+    kind: Annotated[Literal["head_on", "overtaking"], typer.Option(
+        help="Encounter kind.")] = "head_on",
     separation_m: Annotated[float, typer.Option(help="Distance between centrelines, m.")] = ...,
     depth_m: Annotated[float, typer.Option(help="Water depth, m.")] = ...,
     density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = 1025.0,
-    channel: Annotated[str, typer.Option(help="open, canal or dredged.")] = "open",
+    channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
+        help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
     outer_depth_m: Annotated[float | None, typer.Option(help="Depth beside the trench, m.")]
     = None,
@@ -886,7 +889,8 @@ def check(
     depth_m: Annotated[float | None, typer.Option(help="Water depth now, m (instead of the "
                                                   "charted depth and level).")] = None,
     density_kg_m3: Annotated[float, typer.Option(help="Water density here, kg/m3.")] = 1025.0,
-    channel: Annotated[str, typer.Option(help="open, canal or dredged.")] = "open",
+    channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
+        help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
     outer_depth_m: Annotated[float | None, typer.Option(help="Depth beside the trench, m.")]
     = None,

@@ -48,6 +48,8 @@ def test_squat_table_and_sections_file(tmp_path):
          "water.channel"),
         (["--hull", "wigley", "--speed-kn", "ten", "--depth-m", "15"], "'--speed-kn'"),
         (["--hull", "wigley", "--speed-kn", "8", "--depth-m", "15", "--bogus"], "--bogus"),
+        (["--hull", "wigley", "--speed-kn", "8", "--depth-m", "15", "--channel", "river"],
+         "'open', 'canal', 'dredged'"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, words):
