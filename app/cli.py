@@ -18,7 +18,7 @@ from typing import Annotated, Literal
 import typer
 from pydantic import ValidationError
 
-from app.api.errors import validation_details
+from app.core.errors import validation_details
 from solver.errors import SolverError
 
 cli = typer.Typer(add_completion=False, no_args_is_help=True,

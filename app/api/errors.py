@@ -28,23 +28,8 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from solver.errors import PhysicsError, SolverError
-
-
-def field_path(loc) -> str:
-    """``("body", "ship", "hull", "x_m", 2)`` -> ``"ship.hull.x_m[2]"``."""
-    parts: list[str] = []
-    for item in loc:
-        if item in ("body", "query", "path") and not parts:
-            continue
-        if isinstance(item, int):
-            parts.append(f"[{item}]")
-        elif "[" in str(item) or "-" in str(item) or ":" in str(item):
-            continue  # union tags: pydantic's "function-after[...]", ours "problem:waves"
-        else:
-            parts.append(("." if parts else "") + str(item))
-    return "".join(parts)
-
+from app.core.errors import solver_details, validation_details
+from solver.errors import SolverError
 
 RETRY_AFTER_S = 5
 """``Retry-After`` of a 503 for an unreachable database or queue, s."""
@@ -126,44 +111,6 @@ def outage_of(exc: BaseException) -> Outage | None:
                 any(m in text for m in SQLITE_OUTAGE_MESSAGES):
             return Outage("job queue", _short(current), RETRY_AFTER_S)
     return None
-
-
-DISCRIMINATOR_FIELDS = {"problem_invalid": "problem"}
-"""Custom error types of tagged unions, and the field that chooses the member."""
-
-
-def validation_details(errors) -> list[dict]:
-    """Pydantic errors as ``{"field", "reason", "type", "loc"}`` entries (a body that is not
-    JSON is named ``body``, with the position and the parser's reason, not as a field)."""
-    out = []
-    for error in errors:
-        if error.get("type") == "json_invalid":
-            position = next((x for x in error.get("loc", ())[1:] if isinstance(x, int)), None)
-            why = (error.get("ctx") or {}).get("error")
-            out.append({"field": "body", "reason": "the request body is not valid JSON"
-                        + (f" (at character {position}" if position is not None else "")
-                        + (f": {why}" if why else "")
-                        + (")" if position is not None else ""),
-                        "type": "json_invalid", "loc": ["body"]})
-            continue
-        reason = error.get("msg", "invalid")
-        if reason.startswith("Value error, "):
-            reason = reason[len("Value error, "):]
-        field = field_path(error.get("loc", ()))
-        if error.get("type") in DISCRIMINATOR_FIELDS:
-            field = ".".join(p for p in (field, DISCRIMINATOR_FIELDS[error["type"]]) if p)
-        out.append({"field": field, "reason": reason,
-                    "type": error.get("type", "value_error"),
-                    "loc": [str(x) for x in error.get("loc", ())]})
-    return out
-
-
-def solver_details(exc: SolverError) -> list[dict]:
-    kind = getattr(exc, "error_type", None) or (
-        "physically_impossible" if isinstance(exc, PhysicsError) else "invalid_input")
-    parts = exc.field.replace("[", ".").replace("]", "").split(".")
-    where = [] if parts[0] == "result" else ["body"]  # a result path, not an input field
-    return [{"field": exc.field, "reason": exc.reason, "type": kind, "loc": [*where, *parts]}]
 
 
 def unreadable_body(cause: BaseException | None) -> dict:

@@ -74,7 +74,7 @@ from typing import Any
 import orjson
 from pydantic import ValidationError
 
-from app.api.errors import validation_details
+from app.core.errors import validation_details
 from app.db import repository
 from app.db.engine import session_scope
 from app.schemas.encounter import EncounterRequest
