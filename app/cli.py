@@ -19,6 +19,7 @@ import typer
 from pydantic import ValidationError
 
 from app.core.errors import validation_details
+from solver.constants import SEAWATER_DENSITY_KG_M3
 from solver.errors import SolverError
 
 cli = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -155,7 +156,7 @@ def squat(
     lpp_m: Annotated[float | None, typer.Option(help="Lpp, m (sections, offsets).")] = None,
     speed_kn: Annotated[float, typer.Option(help="Speed through the water, knots.")] = ...,
     depth_m: Annotated[float, typer.Option(help="Water depth, m.")] = ...,
-    density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = 1025.0,
+    density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = SEAWATER_DENSITY_KG_M3,
     channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
         help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
@@ -228,7 +229,7 @@ def encounter(
         help="Encounter kind.")] = "head_on",
     separation_m: Annotated[float, typer.Option(help="Distance between centrelines, m.")] = ...,
     depth_m: Annotated[float, typer.Option(help="Water depth, m.")] = ...,
-    density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = 1025.0,
+    density: Annotated[float, typer.Option(help="Water density, kg/m3.")] = SEAWATER_DENSITY_KG_M3,
     channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
         help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,
@@ -888,7 +889,8 @@ def check(
                                                         "m.")] = None,
     depth_m: Annotated[float | None, typer.Option(help="Water depth now, m (instead of the "
                                                   "charted depth and level).")] = None,
-    density_kg_m3: Annotated[float, typer.Option(help="Water density here, kg/m3.")] = 1025.0,
+    density_kg_m3: Annotated[float, typer.Option(help="Water density here, kg/m3.")] = (
+        SEAWATER_DENSITY_KG_M3),
     channel: Annotated[Literal["open", "canal", "dredged"], typer.Option(
         help="Channel kind.")] = "open",
     width_m: Annotated[float | None, typer.Option(help="Canal or trench width, m.")] = None,

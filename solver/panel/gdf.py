@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from solver.constants import GRAVITY_M_S2
 from solver.errors import InputError
 from solver.panel.mesh import PanelMesh
 from solver.validation import is_number
@@ -120,7 +121,7 @@ def read_gdf(source, name: str | None = None) -> GdfFile:
     return GdfFile(mesh, ulen, gravity, bool(isx), bool(isy), lines[0].rstrip())
 
 
-def write_gdf(mesh: PanelMesh, path=None, *, ulen: float = 1.0, gravity: float = 9.80665,
+def write_gdf(mesh: PanelMesh, path=None, *, ulen: float = 1.0, gravity: float = GRAVITY_M_S2,
               header: str | None = None) -> str:
     """Write a mesh as a low-order GDF file (no symmetry flags).
 

@@ -109,6 +109,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from solver.constants import SEAWATER_DENSITY_KG_M3
 from solver.errors import InputError, PhysicsError
 from solver.panel.mesh import PanelMesh, _reference_points
 from solver.validation import positive
@@ -121,7 +122,6 @@ BLOCK_PAIRS = 1 << 16
 """Field point-panel pairs evaluated at once (bounds the memory of the work arrays)."""
 DEFAULT_PERIODS = 8
 """Periods (4 images each way, ``4 h``) of the two-mirror image series summed by default."""
-DENSITY_SEA_WATER = 1025.0
 
 
 # ====================================================================== panel sets
@@ -674,7 +674,7 @@ class RigidBodySolution:
 
 def rigid_body_added_mass(mesh: PanelMesh, images: ImageSystem | None = None, *,
                           formulation: str = "direct", reference_points=None,
-                          rho: float = DENSITY_SEA_WATER, dofs=None,
+                          rho: float = SEAWATER_DENSITY_KG_M3, dofs=None,
                           influence: InfluenceMatrices | None = None) -> RigidBodySolution:
     """Added masses of the rigid-body modes in a frequency-independent limit.
 
