@@ -6,24 +6,37 @@ Capytaine 3.0, direct method, finite-depth Delhommeau Green function with the Fo
 decomposition (``/work/shared/oracles.md``), on the project's panels of the Series 60
 ``C_b = 0.70`` parent (``library_hull("series60_cb070")``: L 121.9 m, B 17.4 m, T 6.97 m;
 ``hull_mesh(24, 6)``, 300 panels: heave added mass within 0.7 %, roll added inertia within 3 %
-and the excitation within 1 % of 496 panels), in ``h = 1.5 T = 10.45 m``, at rest, 12 wave
-frequencies (``lambda/L`` 5 to 0.37), head (180 deg), bow-quartering (135 deg) and beam
-(90 deg) seas from starboard.  Its motions: mass ``rho V``, G amidships with ``GM = 1 m``,
-radii of gyration ``0.35 B`` (roll, of the mass), ``0.25 L`` (pitch, yaw); surge and yaw held
-(a ship holding its course; left free, yaw drifts in oblique long waves and drags the roll
-with it), sway, heave, roll and pitch free; roll damping raised to 0.2 of critical where the
-radiation damping is less (the closed form's rule).
+and the excitation within 1 % of 496 panels), in ``h = 1.5 T = 10.45 m``, at rest, 39 wave
+frequencies (``lambda/L`` 5 to 0.22: :data:`N_DENSE`), head (180 deg), bow-quartering
+(135 deg) and beam (90 deg) seas from starboard.  Its motions: mass ``rho V``, G amidships
+with ``GM = 1 m``, radii of gyration ``0.35 B`` (roll, of the mass), ``0.25 L`` (pitch, yaw);
+surge and yaw held (a ship holding its course; left free, yaw drifts in oblique long waves
+and drags the roll with it), sway, heave, roll and pitch free; roll damping raised to 0.2 of
+critical where the radiation damping is less (the closed form's rule).
 
 The closed form gets the same particulars (``C_b``, ``C_WP`` from the mesh, ``GM`` from
 Capytaine's restoring, pitch radius ``0.25 L``, roll damping 0.2) and the roll radius of
 gyration that gives the 3-D coupled sway-roll natural frequency (what a roll-decay test of the
 ship would measure).  Both sets of RAOs go through :func:`keel_motion` as RAO tables on the
-same 12 frequencies (so interpolation and truncation are the same) for ``Hs = 1 m`` JONSWAP
+same 39 frequencies (so interpolation and truncation are the same) for ``Hs = 1 m`` JONSWAP
 seas of ``Tp`` 10 and 14 s; compared: the standard deviation of the vertical motion at the
 bow, the stern and the two bilges (the wave allowance of the UKC check).  Strip theory
-(:class:`solver.seakeeping.strip_theory.StripTheoryRaos`) gets the same ``MotionShip``: its
-roll inertia of the mass is the one that gives that roll period with the strips' added
-inertia.
+(:class:`solver.seakeeping.strip_theory.StripTheoryRaos`, computed at every frequency of the
+sea state) gets the same ``MotionShip`` and the 3-D centre of gravity (its pitch restoring
+``C55`` is then within 0.3 % of Capytaine's; with ``G`` at the centre of buoyancy, the
+default, it is 1.5 % high); its roll inertia of the mass is the one that gives that roll
+period with the strips' added inertia.
+
+Convergence of the reference (3-D sigma at the four points, Tp 10 and 14 s, all three
+headings, measured): the 39 frequencies are within 1 % of 127 (geometric, 0.10-2.2 rad/s);
+the 12 frequencies ``lambda/L`` 5 ... 0.37 used before were up to 17 % low (bilges in head
+seas at Tp 10 s, i.e. the heave amidships; bow 10 %, stern 4 %, 135 deg 1-4 %): linear
+interpolation of the real and imaginary parts across the fast phase turns near lambda = L and
+the RAOs' zero above 1.11 rad/s.  The 300 panels are within 1.6 % of 666 (``hull_mesh(36,
+9)``; 64 frequencies) and within 2.2 % of 1176 (``hull_mesh(48, 12)``; 28 frequencies), 1 % in
+the ratios at Tp 10 s in head and bow-quartering seas; the mesh volume is 1.3 % below the
+hull's (0.6 % at 666, 0.3 % at 1176 panels), its waterplane 0.2 %.  A finer mesh costs 2-4
+minutes here, the 300 panels 28 s.
 
 Measured (closed form / 3-D, sigma; printed by the test with ``-s``): see the asserts and
 ``docs/seakeeping.md``.  The issue's target is 10 %; where the closed form is further off the
@@ -58,7 +71,16 @@ G = 9.80665
 RHO = 1025.0
 ZETA = 0.2
 HEADINGS_DEG = (90.0, 135.0, 180.0)
-LAMBDA_OVER_L = np.array([5.0, 3.0, 2.2, 1.7, 1.4, 1.2, 1.0, 0.85, 0.7, 0.55, 0.45, 0.37])
+LONG_WAVES_LAMBDA_OVER_L = np.array([5.0, 3.0, 2.2])
+DENSE_FROM_LAMBDA_OVER_L = 1.7
+DENSE_TOP_RAD_S = 1.45                    # lambda/L 0.22
+N_DENSE = 36
+"""The 3-D frequencies: three long waves (the RAOs smooth there), then 36 spaced
+geometrically (4.5 %) from lambda/L 1.7 to 1.45 rad/s, where the heave cancellation near
+lambda = L and the pitch zero near lambda/L 0.6 turn the 3-D phases fast.  The 12 frequencies
+lambda/L 5 ... 0.37 used before (linear interpolation in :func:`keel_motion`, zero above
+1.11 rad/s) put the 3-D sigma up to 17 % low (bilges, head seas, Tp 10 s; bow 10 %, stern 4 %),
+see the module notes."""
 FREE = [1, 2, 3, 4]                       # sway, heave, roll, pitch (surge and yaw held)
 
 
@@ -78,8 +100,10 @@ def case():
     cog = (L / 2, 0.0, zg)
     body = cpt.FloatingBody(cmesh, dofs=cpt.rigid_body_dofs(rotation_center=cog),
                             center_of_mass=cog, mass=mass)
-    k = 2 * math.pi / (LAMBDA_OVER_L * L)
-    omega = np.sqrt(G * k * np.tanh(k * depth))
+    k = 2 * math.pi / (np.append(LONG_WAVES_LAMBDA_OVER_L, DENSE_FROM_LAMBDA_OVER_L) * L)
+    long_waves = np.sqrt(G * k * np.tanh(k * depth))
+    omega = np.concatenate([long_waves[:-1],
+                            np.geomspace(long_waves[-1], DENSE_TOP_RAD_S, N_DENSE)])
     betas = [math.radians(b) for b in HEADINGS_DEG]
     gf = cpt.Delhommeau(finite_depth_prony_decomposition_method="fortran")
     solver = cpt.BEMSolver(green_function=gf, method="direct")
@@ -120,7 +144,7 @@ def case():
                       waterplane_coefficient=c[2, 2] / (RHO * G * L * B))
     table_3d = RaoTable(w, np.array(HEADINGS_DEG), rao[:, :, 2], rao[:, :, 4], rao[:, :, 3],
                         x_ref_m=L / 2, source="capytaine 3.0")
-    return dict(L=L, B=B, T=T, depth=depth, omega=w, rao=rao, ship=ship, table=table_3d)
+    return dict(L=L, B=B, T=T, depth=depth, omega=w, rao=rao, ship=ship, table=table_3d, zg=zg)
 
 
 def _closed_form_table(case, excitation="jmo"):
@@ -174,17 +198,17 @@ def test_keel_point_sigma_against_capytaine(case):
     ============  =====  =========================  =========================
     heading       Tp s   JMO roll                   ``roll_excitation="wave_slope"``
     ============  =====  =========================  =========================
-    beam 90       10     0.96 1.16 1.08 1.08        0.96 1.16 1.02 1.12
-    beam 90       14     0.97 1.12 1.32 0.88        0.97 1.12 1.04 1.05
-    bow-q. 135    10     0.67 0.76 0.34 0.53        0.67 0.76 0.31 0.57
-    bow-q. 135    14     0.74 0.85 0.79 0.44        0.74 0.85 0.60 0.56
-    head 180      10     0.60 0.72 1.41 1.37        (same: no roll)
-    head 180      14     0.66 0.75 0.67 0.65
+    beam 90       10     0.97 1.18 1.09 1.10        0.97 1.18 1.05 1.14
+    beam 90       14     0.97 1.14 1.32 0.88        0.97 1.14 1.06 1.06
+    bow-q. 135    10     0.65 0.77 0.36 0.56        0.65 0.77 0.34 0.60
+    bow-q. 135    14     0.72 0.85 0.77 0.43        0.72 0.85 0.58 0.56
+    head 180      10     0.57 0.78 1.32 1.28        (same: no roll)
+    head 180      14     0.64 0.75 0.68 0.66
     ============  =====  =========================  =========================
 
     The 10 % of the issue is met only in beam seas (bow and starboard bilge; with the
-    wave-slope roll moment all four points within 16 %).  In head and bow-quartering seas the
-    closed form is 15-40 % low at bow and stern: its box has no taper (its heave vanishes at
+    wave-slope roll moment all four points within 18 %).  In head and bow-quartering seas the
+    closed form is 15-43 % low at bow and stern: its box has no taper (its heave vanishes at
     lambda = L, where the 3-D heave is 0.28) and its deep-water added mass misses the
     shallow-water resonance (3-D bow motion 1.98 per metre of wave at lambda/L = 1.4 against
     1.46).  The bilges in oblique seas depend on the heave-roll phase, which the box gets
@@ -209,27 +233,36 @@ def test_strip_theory_keel_motion_against_capytaine(case):
     """The default wave response of the UKC check (heave, pitch, and sway-roll by strip
     theory with the sections' coefficients in this depth, :mod:`solver.seakeeping.
     strip_theory`) against the 3-D motions: sigma at (bow, stern, port bilge, starboard
-    bilge), strip / 3-D.  Measured (roll by the closed form before the strip sway-roll):
+    bilge), strip / 3-D.  Measured:
 
     ============  =====  =========================  =========================
-    heading       Tp s   strip theory / 3-D         (closed-form roll)
+    heading       Tp s   strip theory / 3-D         (12 3-D frequencies, G at B)
     ============  =====  =========================  =========================
-    beam 90       10     1.05 1.10 1.07 1.08        1.06 1.10 1.08 1.08
-    beam 90       14     1.04 1.08 1.06 1.07        1.05 1.09 1.34 0.89
-    bow-q. 135    10     1.06 1.13 0.88 0.95        1.06 1.14 0.69 0.88
-    bow-q. 135    14     1.00 1.07 0.95 0.93        1.00 1.08 1.13 0.61
-    head 180      10     1.03 1.13 0.98 0.95        1.03 1.13 0.99 0.96
-    head 180      14     0.95 1.02 1.01 0.98        0.95 1.02 1.00 0.98
+    beam 90       10     1.01 1.08 1.03 1.07        1.05 1.10 1.07 1.08
+    beam 90       14     1.02 1.07 1.03 1.05        1.04 1.08 1.06 1.07
+    bow-q. 135    10     1.04 1.12 0.86 0.94        1.06 1.13 0.88 0.95
+    bow-q. 135    14     0.99 1.08 0.92 0.90        1.00 1.07 0.95 0.93
+    head 180      10     0.96 1.11 0.84 0.81        1.03 1.13 0.98 0.95
+    head 180      14     0.93 1.02 0.96 0.94        0.95 1.02 1.01 0.98
     ============  =====  =========================  =========================
 
-    Bow and stern within -5 % / +14 % in every case (the closed form: -40 %); the bilges
-    within -13 % / +8 % in every heading (with the closed-form roll: -39 % / +34 %).  The
-    10 % of the issue is met except at the stern at Tp 10 s in head and bow-quartering seas
-    (+13 %, heave and pitch) and at the port bilge in bow-quartering seas of Tp 10 s
-    (-12.4 %: the strip roll there is 11-25 % below the 3-D one around resonance, lambda/L
-    1.4-0.7, while in beam seas it is 4-9 % above).  The mass roll inertia the strips infer
-    from the 3-D roll period is that of a radius 0.32 B (the 3-D mass: 0.35 B): the
-    rectangles' roll added inertia is that much too large (``docs/seakeeping.md``).
+    Against the 666-panel mesh (64 frequencies) the ratios move by at most 0.014 (stern at
+    Tp 10 s: 1.10 head, 1.12 bow-quartering).  The right-hand column is the comparison before
+    the reference was converged in frequency (the 3-D sigma interpolated between 12
+    frequencies, up to 17 % low) and with the strips' pitch restoring about the centre of
+    buoyancy (1.5 % high): it had hidden the heave deficit amidships in head seas.  Bow and
+    stern within -7 % / +12 % in every case (the closed form: -43 %).  The 10 % of the issue
+    is missed at the stern at Tp 10 s in head and bow-quartering seas (+11 %, +12 %: the
+    strip heave-pitch phase near lambda/L 0.75, the spectral peak, is 20 deg from the 3-D one,
+    the stern motion 10-12 % high there), at the port bilge in bow-quartering seas of Tp 10 s
+    (-14 %: the strip roll is 11-25 % below the 3-D one around resonance, lambda/L 1.4-0.7,
+    while in beam seas it is 4-9 % above) and at the bilges in head seas of Tp 10 s (-16 %,
+    -19 %: the heave amidships, a small motion, 0.04 m of the bow's 0.22 m; the strip heave is
+    0.08 against 0.14 at its cancellation near lambda/L 0.8 and 20-85 % low for lambda/L
+    0.43-0.55).  The mass roll inertia the strips infer from the 3-D roll period is that of a
+    radius 0.32 B (the 3-D mass: 0.35 B): the rectangles' roll added inertia is that much too
+    large (``docs/seakeeping.md``).  The bounds are the measured ratios with a margin of about
+    0.03 (the reference's own uncertainty, 1-2 %, and a little more).
     """
     from solver.seakeeping.strip_theory import StripTheoryRaos, strip_section_table
     from solver.strip import strip_hull_from_section_hull
@@ -237,13 +270,13 @@ def test_strip_theory_keel_motion_against_capytaine(case):
     hull = library_hull("series60_cb070")
     strips = strip_hull_from_section_hull(hull, waterline_only=True)
     raos = StripTheoryRaos(case["ship"], strips, strip_section_table(strips, case["depth"]),
-                           0.0)
+                           0.0, vcg_m=case["zg"])
     for beta in HEADINGS_DEG:
         for tp in (10.0, 14.0):
             ratio = _sigmas(case, raos, tp, beta) / _sigmas(case, case["table"], tp, beta)
             print("sigma strip / 3-D", beta, tp, np.round(ratio, 3))
-            assert np.all((ratio[:2] > 0.93) & (ratio[:2] < 1.16)), (beta, tp, ratio)
+            assert np.all((ratio[:2] > 0.90) & (ratio[:2] < 1.15)), (beta, tp, ratio)
             if beta == 180.0:
-                np.testing.assert_allclose(ratio[2:], 1.0, atol=0.06)
+                assert np.all((ratio[2:] > 0.78) & (ratio[2:] < 0.99)), (beta, tp, ratio)
             else:
-                assert np.all((ratio[2:] > 0.86) & (ratio[2:] < 1.10)), (beta, tp, ratio)
+                assert np.all((ratio[2:] > 0.83) & (ratio[2:] < 1.10)), (beta, tp, ratio)
