@@ -376,3 +376,21 @@ def test_a_roll_period_shorter_than_the_added_inertia_allows_is_warned():
                StripTheoryRaos(short, hull, table, 0.0).validity_warnings(0.0))
     assert not any("strip-theory roll" in w for w in
                    StripTheoryRaos(usual, hull, table, 0.0).validity_warnings(0.0))
+
+
+def test_shallow_water_strip_motions_say_where_they_fall_short():
+    """Below h/T 2 the strip motions' validity warning names the shortfall measured against
+    the converged 3-D solution (``test_seakeeping_capytaine``: heave amidships in head seas
+    up to 19 % low); deeper water, none."""
+    from solver.seakeeping import MotionShip
+    from solver.seakeeping.strip_theory import StripTheoryRaos
+
+    hull = wigley_strip_hull("I", length_m=100.0, beam_m=10.0, draft_m=6.25)
+    ship = MotionShip(100.0, 10.0, 6.25, 0.56, 0.8, roll_radius_m=4.0)
+    warned = []
+    for depth in (9.4, 25.0):  # h/T 1.5 and 4
+        table = section_table(hull.contour_y, hull.contour_z, depth,
+                              np.geomspace(0.05, 4.4, 24))
+        warned.append(any("amidships" in w and "panel" in w for w in
+                          StripTheoryRaos(ship, hull, table, 0.0).validity_warnings(0.0)))
+    assert warned == [True, False]

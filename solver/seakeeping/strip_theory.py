@@ -62,6 +62,10 @@ STRIP_STATIONS = 20
 DEEP_DEPTH_OVER_DRAFT = 10.0
 """Depth (in drafts) beyond which the sections' coefficients are those at this depth."""
 
+SHALLOW_DEPTH_OVER_DRAFT = 2.0
+"""Below this depth (in drafts) the validity warning names the shortfall measured against the
+converged 3-D solution at h/T 1.5 (``tests/test_seakeeping_capytaine.py``)."""
+
 DEPTH_GRID_RATIO = 1.02
 """The sections' coefficients are taken at the depth of a geometric grid of this ratio
 nearest to the water depth (the waves keep the true depth), so that the checks of a transit
@@ -163,6 +167,13 @@ class StripTheoryRaos:
         if ship.lpp_m / ship.beam_m < 4.0:
             out.append(f"strip-theory motions: L/B = {ship.lpp_m / ship.beam_m:.2f} below 4: "
                        "the slender-ship assumption is rough")
+        if self._depth / ship.draft_m < SHALLOW_DEPTH_OVER_DRAFT:
+            out.append(f"strip-theory motions at h/T = {self._depth / ship.draft_m:.2f}: "
+                       "against a converged 3-D solution in shallow water the vertical motion "
+                       "amidships in head and bow seas is up to about 20 % low where the "
+                       "heave force cancels (waves about 0.8 L long), the stern up to 12 % "
+                       "high (docs/seakeeping.md); a stored 3-D wave run of the ship "
+                       "(methods.motions = 'panel') removes it")
         return out
 
     def at(self, omega, beta_rad, omega_e) -> Raos:
