@@ -8,8 +8,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import json
-import subprocess
-import sys
 import urllib.request
 
 import pytest
@@ -18,9 +16,8 @@ from app.schemas.ukc import UKC_CHECK_EXAMPLE, UKC_CHECK_EXAMPLE_DETAILED, UkcCh
 from app.services.ukc import SECTION_TABLE_WORK, build_case, compute_check, estimated_work
 from solver.ukc import max_draft, max_speed, search_evaluations, speed_table
 from tests.conftest import make_client
-from tests.faults import Serve, service_environment
 from tests.test_batches import run_one_job
-from tests.test_transit_jobs import SMALL_BOUND, WINDOW, without_volatile
+from tests.test_transit_jobs import SMALL_BOUND, WINDOW, cli_against_serve, without_volatile
 
 PASSING = copy.deepcopy(UKC_CHECK_EXAMPLE_DETAILED)
 """A passing ship in a dredged channel with every search: about 35 encounters, seconds."""
@@ -160,17 +157,8 @@ def test_a_failed_job_is_a_409_naming_its_error(jobs_client, monkeypatch, path, 
 
 @pytest.mark.slow
 def test_cli_check_against_a_server_follows_the_job_to_the_answer(tmp_path):
-    serve = Serve(service_environment(UKC_WORKERS="1", UKC_DATA_DIR=str(tmp_path),
-                                      UKC_JOB_HEARTBEAT_S="0.5"), tmp_path / "serve.log")
-    env = serve.env
-    try:
-        serve.start()
-        request = tmp_path / "c.json"
+    with cli_against_serve(tmp_path, "check") as (run, request, url):
         request.write_text(json.dumps(PASSING))
-        url = f"http://127.0.0.1:{serve.port}"
-        run = lambda *args: subprocess.run(  # noqa: E731
-            [sys.executable, "-m", "app.cli", "check", str(request), "--url", url, *args],
-            capture_output=True, text=True, timeout=1800, env=env)  # a hang guard only
         go = run("--json")
         assert go.returncode == 0, go.stderr
         answer = json.loads(go.stdout)
@@ -180,5 +168,3 @@ def test_cli_check_against_a_server_follows_the_job_to_the_answer(tmp_path):
         assert jobs["items"][0]["status"] == "done"
         again = run()  # now from the cache
         assert again.returncode == 0 and "GO" in again.stdout
-    finally:
-        serve.stop()

@@ -5,6 +5,7 @@ against a real ``ukc serve``."""
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import subprocess
@@ -110,20 +111,33 @@ def test_a_job_that_would_fail_on_its_input_is_refused_at_submission(jobs_client
     assert client.get("/v1/jobs").json()["total"] == 0
 
 
-@pytest.mark.slow
-def test_cli_transit_against_a_server_follows_the_job_to_the_answer(tmp_path):
+@contextlib.contextmanager
+def cli_against_serve(tmp_path, command: str, **settings: str):
+    """A real ``ukc serve`` (one worker, ``settings`` as UKC_ variables) and ``run(*args)``,
+    which runs ``ukc COMMAND REQUEST --url SERVICE *args``; yields ``(run, request, url)``
+    with ``request`` the path of the JSON body to write."""
     serve = Serve(service_environment(UKC_WORKERS="1", UKC_DATA_DIR=str(tmp_path),
-                                      UKC_TRANSIT_INLINE_MAX_WORK=str(SMALL_BOUND),
-                                      UKC_JOB_HEARTBEAT_S="0.5"), tmp_path / "serve.log")
-    env = serve.env
+                                      UKC_JOB_HEARTBEAT_S="0.5", **settings),
+                  tmp_path / "serve.log")
     try:
         serve.start()
-        request = tmp_path / "t.json"
-        request.write_text(json.dumps(WINDOW))
+        request = tmp_path / f"{command}.json"
         url = f"http://127.0.0.1:{serve.port}"
-        run = lambda *args: subprocess.run(  # noqa: E731
-            [sys.executable, "-m", "app.cli", "transit", str(request), "--url", url, *args],
-            capture_output=True, text=True, timeout=1800, env=env)  # a hang guard only
+
+        def run(*args):
+            return subprocess.run(
+                [sys.executable, "-m", "app.cli", command, str(request), "--url", url, *args],
+                capture_output=True, text=True, timeout=1800, env=serve.env)  # a hang guard
+        yield run, request, url
+    finally:
+        serve.stop()
+
+
+@pytest.mark.slow
+def test_cli_transit_against_a_server_follows_the_job_to_the_answer(tmp_path):
+    with cli_against_serve(tmp_path, "transit",
+                           UKC_TRANSIT_INLINE_MAX_WORK=str(SMALL_BOUND)) as (run, request, url):
+        request.write_text(json.dumps(WINDOW))
         go = run("--json")
         assert go.returncode == 0, go.stderr
         answer = json.loads(go.stdout)
@@ -141,5 +155,3 @@ def test_cli_transit_against_a_server_follows_the_job_to_the_answer(tmp_path):
                                                             "to": "2026-12-26T00:00:00Z"}}))
         bad = run()
         assert bad.returncode == 2 and "window" in bad.stderr
-    finally:
-        serve.stop()
