@@ -534,6 +534,23 @@ class MeshPlan:
     memory_bytes: int
 
 
+def _planning_inputs(bodies, omegas, depth_m, free_surface, radiation_condition, gravity,
+                     memory_limit_bytes, speed_m_s, headings, free_surface_speed):
+    """The checked inputs of :func:`plan_wave_meshes` and :func:`estimate_wave_meshes`: the
+    merged mesh, frequencies, depth, gravity, speed, headings, the ring-wave speed, the
+    free-surface options and the memory limit."""
+    mesh = _merge(bodies)
+    omega = _frequencies(omegas)
+    depth = positive(depth_m, "depth_m", optional=True)
+    g = positive(gravity, "gravity")
+    speed = _speed(speed_m_s)
+    beta = _headings(headings)
+    ring_speed = speed if free_surface_speed else 0.0
+    opts, _ = _resolve(free_surface, radiation_condition, ring_speed)
+    limit = positive(memory_limit_bytes, "memory_limit_bytes")
+    return mesh, omega, depth, g, speed, beta, ring_speed, opts, limit
+
+
 def plan_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
                      free_surface: FreeSurfaceOptions | None = None,
                      radiation_condition: str | None = None, gravity: float = GRAVITY_M_S2,
@@ -568,15 +585,9 @@ def plan_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
         Bad input, or ``field`` when a band's dense matrices would exceed
         ``memory_limit_bytes`` (the message gives the estimate and the limit).
     """
-    mesh = _merge(bodies)
-    omega = _frequencies(omegas)
-    depth = positive(depth_m, "depth_m", optional=True)
-    g = positive(gravity, "gravity")
-    speed = _speed(speed_m_s)
-    beta = _headings(headings)
-    ring_speed = speed if free_surface_speed else 0.0
-    opts, _ = _resolve(free_surface, radiation_condition, ring_speed)
-    limit = positive(memory_limit_bytes, "memory_limit_bytes")
+    mesh, omega, depth, g, speed, beta, ring_speed, opts, limit = _planning_inputs(
+        bodies, omegas, depth_m, free_surface, radiation_condition, gravity,
+        memory_limit_bytes, speed_m_s, headings, free_surface_speed)
     draft = -float(mesh.vertices[:, 2].min())
     if depth is not None and draft > depth * (1.0 + 1e-9):
         raise InputError("depth_m", f"the bodies reach {draft:g} m below the surface, deeper "
@@ -678,15 +689,9 @@ def estimate_wave_meshes(bodies, omegas, depth_m: float | None = None, *,
         Bad input, or ``field`` when the lower bound of the finest band's dense matrices
         exceeds ``memory_limit_bytes`` (the message gives the estimate and the limit).
     """
-    mesh = _merge(bodies)
-    omega = _frequencies(omegas)
-    depth = positive(depth_m, "depth_m", optional=True)
-    g = positive(gravity, "gravity")
-    speed = _speed(speed_m_s)
-    beta = _headings(headings)
-    ring_speed = speed if free_surface_speed else 0.0
-    opts, _ = _resolve(free_surface, radiation_condition, ring_speed)
-    limit = positive(memory_limit_bytes, "memory_limit_bytes")
+    mesh, omega, depth, g, speed, beta, ring_speed, opts, limit = _planning_inputs(
+        bodies, omegas, depth_m, free_surface, radiation_condition, gravity,
+        memory_limit_bytes, speed_m_s, headings, free_surface_speed)
     top = omega[-1:]
     short, long = _wavelengths(top, depth, g, speed, beta, ring_speed)
     h = float(short[0]) / opts.panels_per_wavelength
